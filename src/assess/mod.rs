@@ -1,0 +1,3 @@
+//! User checks and built-in design-code rules: findings and a verdict with its reasons.
+
+pub mod rules;

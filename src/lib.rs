@@ -1,0 +1,18 @@
+//! # fbs — footbridge serviceability from one scenario file
+//!
+//! `fbs` reads a `.fbs` scenario (deck sections, vertical modes, pedestrian load cases, the
+//! analysis wanted and the checks to satisfy) and tells whether the footbridge vibrates too
+//! much, with the bending-only, coupled bending–torsion and multiplication-factor frameworks
+//! of the reference paper (`shared/reference`).
+//!
+//! # Steps
+//!
+//! The code is a pipeline; each stage is a module whose output is the next one's input:
+//!
+//! 1. [`model`]: the checked scenario in SI units, [`model::Checked`]`<`[`model::Scenario`]`>`.
+//! 2. [`solve`]: load models, modal integration and the frameworks.
+//! 3. [`assess`]: user checks and design-code rules.
+
+pub mod assess;
+pub mod model;
+pub mod solve;

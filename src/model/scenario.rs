@@ -1,0 +1,489 @@
+//! The checked scenario: what [`crate::model::check`] produces and every later stage consumes.
+//!
+//! Everything here is in SI units (m, s, Hz, kg, N, kg·m², damping as a ratio) with every
+//! default filled in and every name resolved to an index, so the planner and the solvers never
+//! parse, convert or look anything up by name.
+
+use std::ops::Deref;
+
+/// A value that has passed [`crate::model::check`]. Only the model stage can build one, so a
+/// `Checked<Scenario>` is proof that every rule of the language specification holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked<T>(T);
+
+impl<T> Checked<T> {
+    /// Wraps a value the model stage has validated.
+    #[expect(dead_code, reason = "model::check, added with the front end, is the only caller")]
+    pub(crate) fn new(value: T) -> Self {
+        Checked(value)
+    }
+
+    /// Gives up the proof and returns the value.
+    pub fn into_inner(self) -> T {
+        self.0
+    }
+}
+
+impl<T> Deref for Checked<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
+/// One footbridge, its loading, the analysis wanted and what it must satisfy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The `footbridge "…"` title.
+    pub title: String,
+    pub deck: Deck,
+    /// Vertical modes in declaration order (at least one).
+    pub modes: Vec<Mode>,
+    /// Load cases in declaration order; `Check::cases` index into this.
+    pub cases: Vec<LoadCase>,
+    pub analysis: Analysis,
+    pub checks: Vec<Check>,
+    pub rules: RuleSelection,
+}
+
+/// The rigid deck cross-sections along the walking axis (Section 3.2 of the reference paper).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Deck {
+    /// At least two sections, stations strictly increasing.
+    pub sections: Vec<Section>,
+    /// Names of the extra offset columns (e.g. `B` for the shear centre), in column order.
+    /// `Section::offsets` holds their values.
+    pub offset_names: Vec<String>,
+}
+
+/// One deck cross-section: a lumped mass and rotational inertia at its centre of mass G.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    pub name: String,
+    /// Position along the walking axis, m.
+    pub station: f64,
+    /// Lumped translational mass (tributary approach), kg; the diagonal of M_w.
+    pub mass: f64,
+    /// Mass moment of inertia about G, kg·m²; the diagonal of M_θ.
+    pub inertia: f64,
+    /// Offset of edge A (inner) from G, m; negative.
+    pub a: f64,
+    /// Offset of edge C (outer) from G, m; positive.
+    pub c: f64,
+    /// Extra named offsets from G, m, in the order of `Deck::offset_names`.
+    pub offsets: Vec<f64>,
+}
+
+/// A vertical mode: an SDOF oscillator per Eq. (3) / Eq. (12).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    pub name: String,
+    /// Natural frequency, Hz (> 0).
+    pub frequency: f64,
+    /// Damping ratio ξ (0 < ξ < 0.2).
+    pub damping: f64,
+    /// Translational amplitude at G, one per deck section (dimensionless, as given).
+    pub phi_w: Vec<f64>,
+    /// Rotational amplitude per unit modal coordinate, 1/m, one per deck section.
+    pub phi_theta: Vec<f64>,
+}
+
+/// A load case, in declaration order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LoadCase {
+    Pedestrian(Pedestrian),
+    Crowd(Crowd),
+}
+
+impl LoadCase {
+    pub fn name(&self) -> &str {
+        match self {
+            LoadCase::Pedestrian(p) => &p.name,
+            LoadCase::Crowd(c) => &c.name,
+        }
+    }
+}
+
+/// One walker crossing the deck (the specification's "Walk semantics").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pedestrian {
+    pub name: String,
+    /// Body weight G_p, N (`mass` × 9.81 m/s², or `weight` as given).
+    pub weight: f64,
+    /// Walking speed v_s, m/s.
+    pub speed: f64,
+    pub pacing: Pacing,
+    pub path: Path,
+    /// Lateral distance between the left and right footfall lines, m; 0 when not given.
+    pub step_width: f64,
+    /// Index of the section where the first heel strike lands.
+    pub start: usize,
+    /// Index of the section the walk ends at; `end < start` walks towards lower stations.
+    pub end: usize,
+}
+
+/// Where the pacing frequency comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pacing {
+    /// Bruno & Venuti, Eq. (5), from the walking speed.
+    FromSpeed,
+    /// `pacing 1.9 Hz`.
+    Given(f64),
+}
+
+/// The walker's path across the deck.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Path {
+    /// Along a deck line, moved `inset` metres towards the centreline (0 for G and centreline).
+    Along { line: DeckLine, inset: f64 },
+    /// A constant offset from the G axis, m.
+    Offset(f64),
+    /// `offset … to … step …`: one load case per offset, m, in increasing order.
+    Sweep(Vec<f64>),
+}
+
+/// A line along the deck, interpolated between sections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DeckLine {
+    A,
+    C,
+    G,
+    /// Midway between A and C.
+    Centreline,
+}
+
+/// A Social Force crowd kept at constant density on the whole deck (Section 4.2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crowd {
+    pub name: String,
+    /// Densities to study, ped/m², in the order written (a range is increasing).
+    pub densities: Vec<f64>,
+    /// Independent realisations per density (≥ 1).
+    pub runs: u32,
+    /// Desired free-flow speeds, m/s.
+    pub speed: Normal,
+    /// Body masses, kg: mean and sd of the mass itself (not of its logarithm).
+    pub mass: LogNormal,
+    /// Analysed time after the warm-up, s.
+    pub duration: f64,
+    /// Warm-up before the analysed window, s (default 20 s).
+    pub warmup: f64,
+    pub seed: u64,
+    pub direction: Direction,
+}
+
+/// A normal distribution, by mean and standard deviation (sd > 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Normal {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+/// A log-normal distribution given by the mean and standard deviation of the variable itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogNormal {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+/// Walking directions in a crowd.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Direction {
+    /// Everybody walks towards increasing station (default).
+    Forward,
+    /// `both 50 %`: this fraction (0..1) walks towards decreasing station.
+    Both { reverse_fraction: f64 },
+}
+
+/// What to compute and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// Methods to run, no duplicates, in the canonical order bending, coupled, factors.
+    pub methods: Vec<Method>,
+    /// Response sections with their points (at least one).
+    pub responses: Vec<Response>,
+    /// Integration time step, s (default 5 ms).
+    pub time_step: f64,
+}
+
+/// An analysis framework of the reference paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Method {
+    /// Traditional bending-only modal analysis (Section 2.1).
+    Bending,
+    /// Coupled bending–torsion analysis (Section 2.2).
+    Coupled,
+    /// Bending result × α_tors × |α_pos| (Section 5).
+    Factors,
+}
+
+impl Method {
+    pub const ALL: [Method; 3] = [Method::Bending, Method::Coupled, Method::Factors];
+
+    /// The keyword used in scenarios and reports.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Method::Bending => "bending",
+            Method::Coupled => "coupled",
+            Method::Factors => "factors",
+        }
+    }
+}
+
+/// `response at SECTION points …`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Response {
+    /// Index into `Deck::sections`.
+    pub section: usize,
+    /// Points of that section, in the order written.
+    pub points: Vec<Point>,
+}
+
+/// A response point on a section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// `A`, `G`, `C`, a named offset column or a `point NAME` name.
+    pub name: String,
+    /// Eccentricity e from G at the response section, m (Eq. 17).
+    pub e: f64,
+}
+
+/// `check [NAME]: [STAT] METRIC at POINT [at SECTION] [for CASE] [by METHOD] OP LIMIT`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// The given name, or the check's own text when it has none.
+    pub name: String,
+    /// The statistic over crowd realisations; walkers have one value and ignore it.
+    pub stat: Stat,
+    pub metric: Metric,
+    /// The point name; every section in `sections` has a response point of this name.
+    pub point: String,
+    /// Indices into `Analysis::responses` that the check looks at (one with `at SECTION`).
+    pub responses: Vec<usize>,
+    /// Indices into `Scenario::cases` (all cases without `for`).
+    pub cases: Vec<usize>,
+    /// The method whose results are checked (`coupled` without `by`).
+    pub method: Method,
+    pub op: Op,
+    /// The limit in SI units of the metric.
+    pub limit: f64,
+}
+
+/// A response metric at a point (the specification's "Checks").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// max over the record of |a(t)|, m/s².
+    PeakAccel,
+    /// max over t of the trailing 1 s RMS of a(t), full windows only, m/s².
+    RmsAccel,
+    /// max |v(t)|, m/s.
+    PeakVelocity,
+    /// max |w(t)|, m.
+    PeakDisplacement,
+}
+
+/// A statistic over the Monte Carlo realisations of one crowd density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Stat {
+    Mean,
+    Sd,
+    P95,
+    Max,
+}
+
+/// A comparison operator of a check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Op {
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+impl Op {
+    /// Whether `value OP limit` holds.
+    pub fn holds(self, value: f64, limit: f64) -> bool {
+        match self {
+            Op::Lt => value < limit,
+            Op::Le => value <= limit,
+            Op::Gt => value > limit,
+            Op::Ge => value >= limit,
+        }
+    }
+}
+
+/// The built-in design-code rules selected by the scenario's `rules` item.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RuleSelection {
+    /// Selectors in the order written: a set name (`setra`), a code (`SETRA-COMFORT`) or a
+    /// code prefix (`SETRA-`), each known to the rule registry.
+    pub select: Vec<String>,
+    /// Selectors to leave out (`ignore …`).
+    pub ignore: Vec<String>,
+    /// Options per rule set, e.g. `setra { class II  comfort mean }` gives
+    /// `("setra", [("class", "II"), ("comfort", "mean")])`; each option is known to the registry.
+    pub options: Vec<(String, Vec<(String, String)>)>,
+}
+
+/// Where a station falls between two sections: `section` is the index of the section at or
+/// before it and `t` ∈ [0, 1] the linear weight of the next one (Eq. 15's interpolation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Between {
+    pub section: usize,
+    pub t: f64,
+}
+
+impl Between {
+    /// Linear interpolation of a per-section quantity at this place.
+    pub fn of(self, values: &[f64]) -> f64 {
+        let k = self.section;
+        if self.t == 0.0 {
+            values[k]
+        } else {
+            values[k] + self.t * (values[k + 1] - values[k])
+        }
+    }
+}
+
+impl Deck {
+    /// Station of the first section, m.
+    pub fn start(&self) -> f64 {
+        self.sections[0].station
+    }
+
+    /// Station of the last section, m.
+    pub fn end(&self) -> f64 {
+        self.sections[self.sections.len() - 1].station
+    }
+
+    /// Deck length along the walking axis, m.
+    pub fn length(&self) -> f64 {
+        self.end() - self.start()
+    }
+
+    /// Walkable area ∫ (C − A) ds, m², with the width linear between sections.
+    pub fn area(&self) -> f64 {
+        self.sections
+            .windows(2)
+            .map(|w| 0.5 * ((w[0].c - w[0].a) + (w[1].c - w[1].a)) * (w[1].station - w[0].station))
+            .sum()
+    }
+
+    /// Locates a station; stations outside the deck are clamped to its ends.
+    pub fn locate(&self, station: f64) -> Between {
+        let s = &self.sections;
+        let last = s.len() - 1;
+        if station <= s[0].station {
+            return Between { section: 0, t: 0.0 };
+        }
+        if station >= s[last].station {
+            return Between {
+                section: last,
+                t: 0.0,
+            };
+        }
+        // First section strictly beyond the station; the one before it starts the segment.
+        let next = s.partition_point(|x| x.station <= station);
+        let k = next - 1;
+        let t = (station - s[k].station) / (s[next].station - s[k].station);
+        Between { section: k, t }
+    }
+
+    /// The per-section values of a quantity, e.g. `deck.column(|s| s.a)`.
+    pub fn column(&self, f: impl Fn(&Section) -> f64) -> Vec<f64> {
+        self.sections.iter().map(f).collect()
+    }
+}
+
+impl Mode {
+    /// Bending modal mass M_j = φ_wᵀ M_w φ_w, kg (Eq. 3).
+    pub fn modal_mass(&self, deck: &Deck) -> f64 {
+        deck.sections
+            .iter()
+            .zip(&self.phi_w)
+            .map(|(s, p)| s.mass * p * p)
+            .sum()
+    }
+
+    /// Rotational part φ_θᵀ M_θ φ_θ of the coupled modal mass, kg (Eq. 13).
+    pub fn rotational_modal_mass(&self, deck: &Deck) -> f64 {
+        deck.sections
+            .iter()
+            .zip(&self.phi_theta)
+            .map(|(s, p)| s.inertia * p * p)
+            .sum()
+    }
+
+    /// Coupled modal mass M*_j = φ_wᵀ M_w φ_w + φ_θᵀ M_θ φ_θ, kg (Eq. 13).
+    pub fn coupled_modal_mass(&self, deck: &Deck) -> f64 {
+        self.modal_mass(deck) + self.rotational_modal_mass(deck)
+    }
+
+    /// Circular frequency ω_j = 2π f_j, rad/s.
+    pub fn omega(&self) -> f64 {
+        std::f64::consts::TAU * self.frequency
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn section(name: &str, station: f64, mass: f64, inertia: f64, a: f64, c: f64) -> Section {
+        Section {
+            name: name.into(),
+            station,
+            mass,
+            inertia,
+            a,
+            c,
+            offsets: vec![],
+        }
+    }
+
+    fn deck() -> Deck {
+        Deck {
+            sections: vec![
+                section("S0", 0.0, 500.0, 400.0, -1.5, 1.5),
+                section("S1", 10.0, 1000.0, 800.0, -1.5, 1.5),
+                section("S2", 30.0, 500.0, 600.0, -2.0, 2.0),
+            ],
+            offset_names: vec![],
+        }
+    }
+
+    #[test]
+    fn length_and_trapezoidal_area() {
+        let d = deck();
+        assert_eq!(d.length(), 30.0);
+        assert!((d.area() - (3.0 * 10.0 + 3.5 * 20.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn locate_interpolates_linearly_and_clamps() {
+        let d = deck();
+        let b = d.locate(15.0);
+        assert_eq!(b.section, 1);
+        assert!((b.t - 0.25).abs() < 1e-15);
+        assert!((b.of(&d.column(|s| s.c)) - 1.625).abs() < 1e-15);
+        assert_eq!(d.locate(10.0), Between { section: 1, t: 0.0 });
+        assert_eq!(d.locate(-1.0), Between { section: 0, t: 0.0 });
+        assert_eq!(d.locate(30.0), Between { section: 2, t: 0.0 });
+        assert_eq!(d.locate(99.0).of(&d.column(|s| s.a)), -2.0);
+    }
+
+    #[test]
+    fn modal_masses_follow_eq_3_and_eq_13() {
+        let d = deck();
+        let m = Mode {
+            name: "V1".into(),
+            frequency: 2.0,
+            damping: 0.01,
+            phi_w: vec![0.0, 1.0, 0.5],
+            phi_theta: vec![0.0, 0.1, 0.2],
+        };
+        assert!((m.modal_mass(&d) - (1000.0 + 0.25 * 500.0)).abs() < 1e-9);
+        assert!((m.rotational_modal_mass(&d) - (0.01 * 800.0 + 0.04 * 600.0)).abs() < 1e-9);
+        assert!((m.coupled_modal_mass(&d) - 1157.0).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,3 @@
+//! The solvers: load models, modal integration, the bending / coupled / factor frameworks.
+
+pub mod load;
