@@ -1,5 +1,221 @@
 //! Units, names and values: from the syntax tree to a [`Checked`] [`Scenario`] in SI units.
+//!
+//! [`check`] reads the whole file and collects every error before it gives up, so an engineer
+//! sees all mistakes of a scenario at once. Each part of the scenario has its own module; they
+//! share one [`Ctx`] that holds the sources (for CSV imports) and the errors found so far.
 
 pub mod scenario;
 
+mod analysis;
+mod checks;
+mod deck;
+mod loads;
+mod modes;
+mod rules;
+mod table;
+pub mod units;
+
 pub use scenario::*;
+
+use crate::diag::{Code, Diagnostic, Problem};
+use crate::source::{SourceId, Sources, Span};
+use crate::syntax::ast::{self, ItemKind};
+
+/// Standard gravity, m/s²: a pedestrian's `mass` becomes its weight with it.
+pub const GRAVITY: f64 = 9.81;
+
+/// The default integration time step, s.
+pub const DEFAULT_TIME_STEP: f64 = 0.005;
+
+/// The default crowd warm-up before the analysed window, s.
+pub const DEFAULT_WARMUP: f64 = 20.0;
+
+/// The default crowd seed. Results depend only on the seed, so a scenario without one is as
+/// reproducible as one with it; the summary and reports print the seed in use.
+pub const DEFAULT_SEED: u64 = 0;
+
+/// Checks a parsed scenario against every rule of the language and converts it to SI units.
+///
+/// Imported CSV files are read through `sources` (relative to the scenario, inside its
+/// folder) and stay there, so diagnostics can point into them. All errors of the file are
+/// returned together.
+pub fn check(file: &ast::File, sources: &mut Sources) -> Result<Checked<Scenario>, Vec<Diagnostic>> {
+    let mut cx = Ctx {
+        sources,
+        errors: Vec::new(),
+    };
+    let scenario = scenario(&mut cx, file);
+    match scenario {
+        Some(s) if cx.errors.is_empty() => Ok(Checked::new(s)),
+        _ => {
+            let mut errors = cx.errors;
+            errors.sort_by_key(|d| (d.source != SourceId::SCENARIO, d.span.start));
+            Err(errors)
+        }
+    }
+}
+
+/// What the checker has: the sources and the errors collected so far.
+pub(crate) struct Ctx<'a> {
+    pub sources: &'a mut Sources,
+    pub errors: Vec<Diagnostic>,
+}
+
+impl Ctx<'_> {
+    /// Records a problem located in the scenario.
+    pub fn error(&mut self, problem: Problem, span: Span) {
+        self.errors.push(problem.at(SourceId::SCENARIO, span));
+    }
+
+    /// The scenario's text.
+    pub fn text(&self) -> &str {
+        &self.sources.scenario().text
+    }
+
+    /// The value of a result, or `None` with the problem recorded at `span`.
+    pub fn ok<T>(&mut self, result: Result<T, Problem>, span: Span) -> Option<T> {
+        result.map_err(|p| self.error(p, span)).ok()
+    }
+
+    /// A quantity in SI units for its slot, or `None` with the problem recorded.
+    pub fn si(&mut self, q: &ast::Quantity, slot: units::Slot) -> Option<f64> {
+        let result = units::si(q, slot, None, self.text());
+        let span = match &result {
+            Err(p) if p.code == Code::UnknownUnit => {
+                q.unit.as_ref().map_or(q.span, |u| u.span)
+            }
+            Err(p) if p.code == Code::BareNumber || p.code == Code::NotFinite => q.number.span,
+            _ => q.span,
+        };
+        self.ok(result, span)
+    }
+}
+
+/// A statement that may appear once in its block: remembers the first and reports repeats.
+pub(crate) struct Once<'a, T> {
+    keyword: &'static str,
+    first: Option<(&'a T, Span)>,
+}
+
+impl<'a, T> Once<'a, T> {
+    pub fn new(keyword: &'static str) -> Self {
+        Once {
+            keyword,
+            first: None,
+        }
+    }
+
+    pub fn set(&mut self, cx: &mut Ctx, value: &'a T, span: Span) {
+        match self.first {
+            Some((_, first)) => cx.errors.push(repeated(self.keyword, span, first)),
+            None => self.first = Some((value, span)),
+        }
+    }
+
+    pub fn get(&self) -> Option<&'a T> {
+        self.first.map(|(v, _)| v)
+    }
+
+    pub fn span(&self) -> Option<Span> {
+        self.first.map(|(_, s)| s)
+    }
+}
+
+/// "`frequency` given twice", pointing at the repeat and the first.
+pub(crate) fn repeated(keyword: &str, span: Span, first: Span) -> Diagnostic {
+    Problem::new(
+        Code::Repeated,
+        format!("`{keyword}` given twice"),
+        "given again here",
+        format!("keep one `{keyword}`"),
+    )
+    .at(SourceId::SCENARIO, span)
+    .note(first, "first given here")
+}
+
+/// "duplicate section `S3`", pointing at the repeat and the first.
+pub(crate) fn duplicate(kind: &str, name: &ast::Name, first: Span, source: SourceId) -> Diagnostic {
+    Problem::new(
+        Code::DuplicateName,
+        format!("duplicate {kind} `{}`", name.text),
+        format!("a second {kind} named `{}`", name.text),
+        format!("{kind} names are unique: rename or remove one of them"),
+    )
+    .at(source, name.span)
+    .note(first, "first declared here")
+}
+
+/// "missing `speed`" at a block.
+pub(crate) fn missing(what: &str, in_what: &str, example: &str) -> Problem {
+    Problem::new(
+        Code::MissingStatement,
+        format!("missing `{what}` in {in_what}"),
+        format!("this {in_what} has no `{what}`"),
+        format!("add e.g. `{example}`"),
+    )
+}
+
+fn scenario(cx: &mut Ctx, file: &ast::File) -> Option<Scenario> {
+    let mut footbridge = Once::new("footbridge");
+    let mut deck = Once::new("deck");
+    let mut analysis = Once::new("analysis");
+    let mut rules = Once::new("rules");
+    let mut modes = Vec::new();
+    let mut cases = Vec::new();
+    let mut checks = Vec::new();
+    for item in &file.items {
+        match &item.kind {
+            ItemKind::Footbridge(name) => footbridge.set(cx, name, item.span),
+            ItemKind::Deck(body) => deck.set(cx, body, item.span),
+            ItemKind::Mode { name, body } => modes.push((name, body)),
+            ItemKind::Pedestrian { .. } | ItemKind::Crowd { .. } => cases.push(item),
+            ItemKind::Analysis(body) => analysis.set(cx, body, item.span),
+            ItemKind::Check(c) => checks.push((c, item.span)),
+            ItemKind::Rules(r) => rules.set(cx, r, item.span),
+        }
+    }
+    let end = Span::at(cx.text().len());
+    let title = match footbridge.get() {
+        Some(name) => Some(name.text.clone()),
+        None => {
+            cx.error(missing_item("footbridge", "footbridge \"Footbridge over the river\""), end);
+            None
+        }
+    };
+    let deck = match deck.get() {
+        Some(body) => deck::check(cx, body),
+        None => {
+            cx.error(missing_item("deck", "deck { sections (…) { … } }"), end);
+            None
+        }
+    };
+    if modes.is_empty() {
+        cx.error(missing_item("mode", "mode V1 { frequency … Hz  damping … %  shape … }"), end);
+    }
+    let modes = modes::check(cx, &modes, deck.as_ref());
+    let cases = loads::check(cx, &cases, deck.as_ref());
+    let analysis = analysis::check(cx, analysis.get(), deck.as_ref(), modes.as_deref());
+    let checks = checks::check(cx, &checks, cases.as_deref(), analysis.as_ref(), deck.as_ref());
+    let rules = match rules.get() {
+        Some(r) => rules::check(cx, r),
+        None => Some(RuleSelection::default()),
+    };
+    Some(Scenario {
+        title: title?,
+        deck: deck?,
+        modes: modes?,
+        cases: cases?,
+        analysis: analysis?,
+        checks: checks?,
+        rules: rules?,
+    })
+}
+
+fn missing_item(keyword: &str, example: &str) -> Problem {
+    Problem::new(
+        Code::MissingItem,
+        format!("missing `{keyword}`"),
+        format!("the file ends without a `{keyword}` item"),
+        format!("add `{example}`"),
+    )
+}

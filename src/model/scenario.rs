@@ -13,7 +13,6 @@ pub struct Checked<T>(T);
 
 impl<T> Checked<T> {
     /// Wraps a value the model stage has validated.
-    #[expect(dead_code, reason = "model::check, added with the front end, is the only caller")]
     pub(crate) fn new(value: T) -> Self {
         Checked(value)
     }
@@ -316,7 +315,8 @@ impl Op {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RuleSelection {
     /// Selectors in the order written: a set name (`setra`), a code (`SETRA-COMFORT`) or a
-    /// code prefix (`SETRA-`), each known to the rule registry.
+    /// code prefix ending at a dash boundary (`SETRA`, `EN1990-A2`), each known to the rule
+    /// registry.
     pub select: Vec<String>,
     /// Selectors to leave out (`ignore …`).
     pub ignore: Vec<String>,

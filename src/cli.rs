@@ -1,0 +1,249 @@
+//! The `fbs` command line: one function per subcommand, sharing how scenarios are loaded and
+//! how diagnostics are printed.
+//!
+//! Exit status: 0 all well, 1 `fmt --check` found a file to reformat, 2 an invalid scenario
+//! or command line, 3 an internal error (a bug).
+
+use std::io::{IsTerminal, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::diag::Style;
+use crate::source::Sources;
+use crate::{Failure, diag, syntax};
+
+/// Exit statuses of `fbs`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Exit {
+    Ok = 0,
+    /// A check failed (`run`) or a file would be reformatted (`fmt --check`).
+    Fail = 1,
+    /// A scenario or the command line is invalid; nothing was run or written.
+    Invalid = 2,
+    /// A bug in fbs.
+    Internal = 3,
+}
+
+impl From<Exit> for ExitCode {
+    fn from(e: Exit) -> Self {
+        ExitCode::from(e as u8)
+    }
+}
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "fbs",
+    version,
+    about = "Footbridge vibration serviceability from one scenario file",
+    long_about = "Footbridge vibration serviceability from one scenario file.\n\n\
+        A `.fbs` scenario describes the deck's cross-sections, its vertical modes (with their \
+        torsional part), pedestrian load cases, the analysis wanted and the checks the \
+        footbridge must satisfy. fbs checks it with units, runs the bending-only, coupled \
+        bending-torsion and multiplication-factor analyses, and reports pass or fail.",
+    after_help = "Exit status: 0 all well, 1 a file would be reformatted, 2 an invalid scenario \
+        or command line (nothing was run), 3 an internal error.\n\
+        The language is described in grammar/LANGUAGE.md."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Check scenarios without running them and summarise what fbs understood
+    ///
+    /// Reads each scenario, checks every unit, name and value, and prints a short summary:
+    /// sections, deck length and area, modes with their bending and coupled modal masses,
+    /// load cases, analysis and checks. Every mistake of a file is reported at once, with
+    /// its line, column and a hint.
+    Check(CheckArgs),
+    /// Rewrite scenarios in the canonical layout
+    ///
+    /// One statement per line, two-space indents, table columns aligned on the decimal
+    /// point; every comment is kept and no token changes, so the scenario means exactly
+    /// what it meant. Files with unit or name mistakes are formatted too; files that do not
+    /// parse are left alone.
+    Fmt(FmtArgs),
+}
+
+#[derive(Debug, Args)]
+struct CheckArgs {
+    /// Scenario files (`*.fbs`)
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+struct FmtArgs {
+    /// Only report files that would change, without writing them (exit status 1 if any)
+    #[arg(long)]
+    check: bool,
+    /// Scenario files, or `-` to format standard input to standard output
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+}
+
+/// Runs `fbs` with the process's arguments.
+pub fn main() -> ExitCode {
+    install_panic_hook();
+    run(std::env::args_os()).into()
+}
+
+/// Runs `fbs` with the given arguments (the first is the program name).
+pub fn run<I, T>(args: I) -> Exit
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { Exit::Invalid } else { Exit::Ok };
+        }
+    };
+    match cli.command {
+        Command::Check(args) => check(&args),
+        Command::Fmt(args) => fmt(&args),
+    }
+}
+
+/// A panic is a bug: say so, and exit with status 3 instead of a bare backtrace.
+pub fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!(
+            "fbs: internal error: {info}\n\
+             this is a bug in fbs, not a mistake in your scenario; please report it together \
+             with the scenario that caused it"
+        );
+        std::process::exit(Exit::Internal as i32);
+    }));
+}
+
+/// How diagnostics are drawn on stderr: colour on a terminal unless `NO_COLOR` is set.
+pub fn style() -> Style {
+    let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+    if std::io::stderr().is_terminal() && !no_color { Style::Colour } else { Style::Plain }
+}
+
+/// Prints a failed file's diagnostics to stderr.
+pub fn report(failure: &Failure) {
+    let mut err = std::io::stderr().lock();
+    let _ = write!(err, "{}", failure.render(style()));
+}
+
+fn check(args: &CheckArgs) -> Exit {
+    let mut exit = Exit::Ok;
+    let mut out = std::io::stdout().lock();
+    for path in &args.files {
+        match crate::load(path) {
+            Ok(loaded) => {
+                let _ = write!(out, "{}", crate::summary::summary(&loaded));
+            }
+            Err(failure) => {
+                let _ = out.flush();
+                report(&failure);
+                exit = exit.max(Exit::Invalid);
+            }
+        }
+    }
+    exit
+}
+
+fn fmt(args: &FmtArgs) -> Exit {
+    let mut exit = Exit::Ok;
+    for path in &args.files {
+        let result = if path.as_os_str() == "-" { fmt_stdin(args.check) } else { fmt_file(path, args.check) };
+        exit = exit.max(result);
+    }
+    exit
+}
+
+fn fmt_stdin(check: bool) -> Exit {
+    let mut bytes = Vec::new();
+    let text = match std::io::stdin().read_to_end(&mut bytes).map(|_| String::from_utf8(bytes)) {
+        Ok(Ok(text)) => text,
+        _ => {
+            eprintln!("error: standard input is not UTF-8 text");
+            return Exit::Invalid;
+        }
+    };
+    match format(Sources::in_memory("<stdin>", text)) {
+        Ok((original, formatted)) => {
+            if check {
+                if original == formatted {
+                    return Exit::Ok;
+                }
+                eprintln!("<stdin> would be reformatted");
+                return Exit::Fail;
+            }
+            let _ = std::io::stdout().lock().write_all(formatted.as_bytes());
+            Exit::Ok
+        }
+        Err(failure) => {
+            report(&failure);
+            Exit::Invalid
+        }
+    }
+}
+
+fn fmt_file(path: &Path, check: bool) -> Exit {
+    let sources = match crate::read(path) {
+        Ok(s) => s,
+        Err(failure) => {
+            report(&failure);
+            return Exit::Invalid;
+        }
+    };
+    let name = sources.scenario().name.clone();
+    match format(sources) {
+        Ok((original, formatted)) if original == formatted => Exit::Ok,
+        Ok(_) if check => {
+            println!("would reformat {name}");
+            Exit::Fail
+        }
+        Ok((_, formatted)) => match write_atomically(path, &formatted) {
+            Ok(()) => {
+                eprintln!("reformatted {name}");
+                Exit::Ok
+            }
+            Err(e) => {
+                eprintln!("error: cannot write `{name}`: {e}");
+                Exit::Invalid
+            }
+        },
+        Err(failure) => {
+            report(&failure);
+            Exit::Invalid
+        }
+    }
+}
+
+/// The original and formatted texts, or the syntax error.
+fn format(sources: Sources) -> Result<(String, String), Failure> {
+    let text = sources.scenario().text.clone();
+    match syntax::fmt::format_source(&text) {
+        Ok(formatted) => Ok((text, formatted)),
+        Err(diagnostics) => Err(Failure { sources, diagnostics }),
+    }
+}
+
+/// Writes through a temporary file in the same folder, so a failure never leaves half a file.
+fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(folder)?;
+    tmp.write_all(text.as_bytes())?;
+    if let Ok(meta) = std::fs::metadata(path) {
+        let _ = std::fs::set_permissions(tmp.path(), meta.permissions());
+    }
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Used by `diag` users that render outside the CLI.
+pub fn render(failure: &Failure) -> String {
+    diag::render(&failure.diagnostics, &failure.sources, Style::Plain)
+}

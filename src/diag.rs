@@ -1,0 +1,459 @@
+//! Diagnostics: every mistake in a scenario, with its stable code, the file and span it points
+//! into, a label under the span and a hint, rendered with miette.
+//!
+//! Messages are lowercase without a trailing period and put user input in backticks; the
+//! `help` always says what to write instead. Small helpers (unit lookup, range expansion)
+//! return a [`Problem`] without a location and the caller attaches one with [`Problem::at`],
+//! the way typst's `.at(span)` does. The codes are listed in `grammar/LANGUAGE.md`.
+
+use std::fmt::{self, Write as _};
+
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteSpanContents, SourceCode};
+
+use crate::source::{Source, SourceId, Sources, Span, floor_char_boundary};
+
+/// The stable error codes. A code never changes meaning; `grammar/LANGUAGE.md` explains each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Code {
+    /// E100: the text does not follow the grammar.
+    Syntax,
+    /// E101: a string is not closed on its line.
+    UnterminatedString,
+    /// E102: a file cannot be read.
+    Unreadable,
+    /// E103: a file is not UTF-8 text.
+    NotText,
+    /// E110: a unit `fbs` does not know.
+    UnknownUnit,
+    /// E111: a quantity of the wrong dimension for its place.
+    WrongDimension,
+    /// E112: a bare number where a unit is required.
+    BareNumber,
+    /// E113: a unit on a dimensionless value.
+    UnexpectedUnit,
+    /// E120: a name declared twice within its kind.
+    DuplicateName,
+    /// E121: a section that the deck does not declare.
+    UnknownSection,
+    /// E122: a load case that is not declared.
+    UnknownCase,
+    /// E123: a method that does not exist.
+    UnknownMethod,
+    /// E124: a response point that is not defined.
+    UnknownPoint,
+    /// E125: a rule set, code or prefix the registry does not know.
+    UnknownRule,
+    /// E126: a rule-set option or option value the registry does not know.
+    UnknownOption,
+    /// E127: a table column that does not belong in that table.
+    UnknownColumn,
+    /// E128: an unknown keyword value (deck line, distribution).
+    UnknownKeyword,
+    /// E130: a required item is missing from the file.
+    MissingItem,
+    /// E131: an item or statement that may appear once appears twice.
+    Repeated,
+    /// E132: a required statement or column is missing.
+    MissingStatement,
+    /// E133: two statements or columns that exclude each other.
+    Conflict,
+    /// E134: a statement or option that is not meaningful where it is written.
+    NotAllowedHere,
+    /// E140: a number that is not finite.
+    NotFinite,
+    /// E141: a value outside its allowed range.
+    OutOfRange,
+    /// E142: stations that do not increase strictly.
+    StationOrder,
+    /// E143: deck edges that do not satisfy A < 0 < C.
+    EdgeOrder,
+    /// E144: a range that is empty, backwards or too long.
+    BadRange,
+    /// E145: a count or seed that is not a whole number.
+    NotInteger,
+    /// E146: a table row whose cell count differs from the header.
+    RowLength,
+    /// E147: a mode shape without a row for some deck section.
+    MissingRow,
+    /// E148: a deck with fewer than two sections.
+    TooFewSections,
+    /// E149: a mode shape that is zero everywhere.
+    ZeroShape,
+    /// E150: a check whose method is not run.
+    MethodNotRun,
+    /// E151: a check on a point that no response section has.
+    PointNotResponse,
+    /// E152: a crowd statistic on a check that only matches walkers.
+    StatWithoutCrowd,
+    /// E153: a check that matches no load case.
+    NoCase,
+    /// E160: an import path that is absolute or leaves the scenario's folder.
+    PathEscapes,
+    /// E161: a CSV header that cannot be read.
+    CsvHeader,
+    /// E162: a CSV cell that is not a number.
+    CsvCell,
+}
+
+impl Code {
+    pub const ALL: [Code; 39] = [
+        Code::Syntax,
+        Code::UnterminatedString,
+        Code::Unreadable,
+        Code::NotText,
+        Code::UnknownUnit,
+        Code::WrongDimension,
+        Code::BareNumber,
+        Code::UnexpectedUnit,
+        Code::DuplicateName,
+        Code::UnknownSection,
+        Code::UnknownCase,
+        Code::UnknownMethod,
+        Code::UnknownPoint,
+        Code::UnknownRule,
+        Code::UnknownOption,
+        Code::UnknownColumn,
+        Code::UnknownKeyword,
+        Code::MissingItem,
+        Code::Repeated,
+        Code::MissingStatement,
+        Code::Conflict,
+        Code::NotAllowedHere,
+        Code::NotFinite,
+        Code::OutOfRange,
+        Code::StationOrder,
+        Code::EdgeOrder,
+        Code::BadRange,
+        Code::NotInteger,
+        Code::RowLength,
+        Code::MissingRow,
+        Code::TooFewSections,
+        Code::ZeroShape,
+        Code::MethodNotRun,
+        Code::PointNotResponse,
+        Code::StatWithoutCrowd,
+        Code::NoCase,
+        Code::PathEscapes,
+        Code::CsvHeader,
+        Code::CsvCell,
+    ];
+
+    /// The code as shown, e.g. `E111`.
+    pub fn id(self) -> &'static str {
+        match self {
+            Code::Syntax => "E100",
+            Code::UnterminatedString => "E101",
+            Code::Unreadable => "E102",
+            Code::NotText => "E103",
+            Code::UnknownUnit => "E110",
+            Code::WrongDimension => "E111",
+            Code::BareNumber => "E112",
+            Code::UnexpectedUnit => "E113",
+            Code::DuplicateName => "E120",
+            Code::UnknownSection => "E121",
+            Code::UnknownCase => "E122",
+            Code::UnknownMethod => "E123",
+            Code::UnknownPoint => "E124",
+            Code::UnknownRule => "E125",
+            Code::UnknownOption => "E126",
+            Code::UnknownColumn => "E127",
+            Code::UnknownKeyword => "E128",
+            Code::MissingItem => "E130",
+            Code::Repeated => "E131",
+            Code::MissingStatement => "E132",
+            Code::Conflict => "E133",
+            Code::NotAllowedHere => "E134",
+            Code::NotFinite => "E140",
+            Code::OutOfRange => "E141",
+            Code::StationOrder => "E142",
+            Code::EdgeOrder => "E143",
+            Code::BadRange => "E144",
+            Code::NotInteger => "E145",
+            Code::RowLength => "E146",
+            Code::MissingRow => "E147",
+            Code::TooFewSections => "E148",
+            Code::ZeroShape => "E149",
+            Code::MethodNotRun => "E150",
+            Code::PointNotResponse => "E151",
+            Code::StatWithoutCrowd => "E152",
+            Code::NoCase => "E153",
+            Code::PathEscapes => "E160",
+            Code::CsvHeader => "E161",
+            Code::CsvCell => "E162",
+        }
+    }
+}
+
+/// What went wrong, before it is given a place: the code, the message, the text under the
+/// span and the hint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    pub code: Code,
+    pub message: String,
+    pub label: String,
+    pub help: String,
+}
+
+impl Problem {
+    pub fn new(
+        code: Code,
+        message: impl Into<String>,
+        label: impl Into<String>,
+        help: impl Into<String>,
+    ) -> Self {
+        Problem {
+            code,
+            message: message.into(),
+            label: label.into(),
+            help: help.into(),
+        }
+    }
+
+    /// Places the problem at a span of a source.
+    pub fn at(self, source: SourceId, span: Span) -> Diagnostic {
+        Diagnostic {
+            code: self.code,
+            message: self.message,
+            source,
+            span,
+            label: self.label,
+            help: self.help,
+            notes: Vec::new(),
+        }
+    }
+}
+
+/// One error of a scenario, located in one source.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    pub code: Code,
+    pub message: String,
+    pub source: SourceId,
+    pub span: Span,
+    /// Shown under the span.
+    pub label: String,
+    /// What to write instead; never empty.
+    pub help: String,
+    /// Further labelled spans in the same source, e.g. where a duplicate was first declared.
+    pub notes: Vec<(Span, String)>,
+}
+
+impl Diagnostic {
+    /// Adds a labelled span in the same source.
+    pub fn note(mut self, span: Span, label: impl Into<String>) -> Self {
+        self.notes.push((span, label.into()));
+        self
+    }
+}
+
+/// How diagnostics are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// Unicode box drawing without colour: snapshots, pipes and `NO_COLOR`.
+    Plain,
+    /// With ANSI colours, for a terminal.
+    Colour,
+}
+
+/// At most this many diagnostics of one file are drawn; the rest are counted.
+pub const MAX_SHOWN: usize = 100;
+
+/// Renders every diagnostic of a failed file and the closing line ("2 errors; nothing was run").
+pub fn render(diagnostics: &[Diagnostic], sources: &Sources, style: Style) -> String {
+    let theme = match style {
+        Style::Plain => GraphicalTheme::unicode_nocolor(),
+        Style::Colour => GraphicalTheme::unicode(),
+    };
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(100)
+        .with_links(false)
+        .with_context_lines(1);
+    let mut out = String::new();
+    for (i, d) in diagnostics.iter().take(MAX_SHOWN).enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        let shown = Shown {
+            diagnostic: d,
+            source: sources.get(d.source),
+        };
+        if handler.render_report(&mut out, &shown).is_err() {
+            // Rendering into a String cannot fail; keep the message if it somehow does.
+            let _ = writeln!(out, "error[{}]: {}", d.code.id(), d.message);
+        }
+    }
+    if diagnostics.len() > MAX_SHOWN {
+        let _ = writeln!(out, "\n… and {} more", diagnostics.len() - MAX_SHOWN);
+    }
+    let n = diagnostics.len();
+    out.push('\n');
+    let _ = writeln!(
+        out,
+        "{n} error{}; nothing was run",
+        if n == 1 { "" } else { "s" }
+    );
+    out
+}
+
+/// A diagnostic paired with its source, as miette wants it.
+struct Shown<'a> {
+    diagnostic: &'a Diagnostic,
+    source: &'a Source,
+}
+
+impl fmt::Debug for Shown<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self.diagnostic, f)
+    }
+}
+
+impl fmt::Display for Shown<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diagnostic.message)
+    }
+}
+
+impl std::error::Error for Shown<'_> {}
+
+impl miette::Diagnostic for Shown<'_> {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(format!("error[{}]", self.diagnostic.code.id())))
+    }
+
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(&self.diagnostic.help))
+    }
+
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        Some(self)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let d = self.diagnostic;
+        let text = &self.source.text;
+        let clip = |s: Span| {
+            let start = floor_char_boundary(text, s.start as usize);
+            let end = floor_char_boundary(text, s.end as usize).max(start);
+            (start, end - start)
+        };
+        let primary = std::iter::once(LabeledSpan::new_primary_with_span(
+            Some(d.label.clone()),
+            clip(d.span),
+        ));
+        let notes = d
+            .notes
+            .iter()
+            .map(move |(s, label)| LabeledSpan::new_with_span(Some(label.clone()), clip(*s)));
+        Some(Box::new(primary.chain(notes)))
+    }
+}
+
+/// Lines longer than this are shown as a window around the span (minified or binary-like
+/// input would otherwise print megabytes).
+const LONG_LINE: usize = 400;
+
+impl SourceCode for Shown<'_> {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let text = self.source.text.as_str();
+        let start = span.offset().min(text.len());
+        let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+        let name = self.source.name.clone();
+        if line_end - line_start <= LONG_LINE {
+            let inner = text.read_span(span, before, after)?;
+            return Ok(Box::new(MietteSpanContents::new_named(
+                name,
+                inner.data(),
+                *inner.span(),
+                inner.line(),
+                inner.column(),
+                inner.line_count(),
+            )));
+        }
+        let from = floor_char_boundary(text, start.saturating_sub(60).max(line_start));
+        let to = floor_char_boundary(text, (start + span.len() + 60).min(line_end));
+        let line = text[..from].matches('\n').count();
+        let column = text[line_start..from].chars().count();
+        Ok(Box::new(MietteSpanContents::new_named(
+            name,
+            &text.as_bytes()[from..to],
+            (from, to - from).into(),
+            line,
+            column,
+            1,
+        )))
+    }
+}
+
+/// "did you mean `S21`?" for the known name closest to `given`, if any is close enough.
+pub fn suggest<'a>(given: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = given.to_lowercase();
+    known
+        .into_iter()
+        .map(|k| (strsim::jaro_winkler(&lower, &k.to_lowercase()), k))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, k)| k)
+}
+
+/// A hint for an unknown name: "did you mean `X`? known: a, b, c" (long lists are shortened).
+pub fn did_you_mean<'a>(
+    given: &str,
+    kind: &str,
+    known: impl IntoIterator<Item = &'a str> + Clone,
+) -> String {
+    let list = name_list(known.clone());
+    match suggest(given, known) {
+        Some(k) => format!("did you mean `{k}`? {kind} are {list}"),
+        None if list.is_empty() => format!("no {kind} are declared"),
+        None => format!("{kind} are {list}"),
+    }
+}
+
+/// `` `a`, `b`, `c` ``, or `` `a`, `b`, `c` … `x`, `y`, `z` (26 in all) `` for a long list.
+pub fn name_list<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
+    let names: Vec<String> = names.into_iter().map(|n| format!("`{n}`")).collect();
+    if names.len() <= 8 {
+        return names.join(", ");
+    }
+    format!(
+        "{} … {} ({} in all)",
+        names[..3].join(", "),
+        names[names.len() - 3..].join(", "),
+        names.len()
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_unique_and_listed_in_the_language_reference() {
+        let reference = include_str!("../grammar/LANGUAGE.md");
+        for (i, c) in Code::ALL.iter().enumerate() {
+            assert!(Code::ALL[..i].iter().all(|o| o.id() != c.id()), "{c:?}");
+            assert!(
+                reference.contains(&format!("| {} |", c.id())),
+                "{} missing from LANGUAGE.md",
+                c.id()
+            );
+        }
+    }
+
+    #[test]
+    fn suggestions_pick_the_closest_known_name() {
+        assert_eq!(suggest("S23", ["S21", "S22", "V1"]), Some("S22"));
+        assert_eq!(suggest("hz", ["Hz", "kg"]), Some("Hz"));
+        assert_eq!(suggest("zzzz", ["S21"]), None);
+        assert_eq!(
+            name_list(["a", "b", "c", "d", "e", "f", "g", "h", "i"]),
+            "`a`, `b`, `c` … `g`, `h`, `i` (9 in all)"
+        );
+    }
+}

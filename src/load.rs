@@ -1,0 +1,92 @@
+//! The one entry every command uses to read a scenario: text → [`crate::syntax::parse`] →
+//! [`crate::model::check`], keeping the sources so that diagnostics can be rendered.
+
+use std::path::Path;
+
+use crate::diag::{self, Code, Diagnostic, Problem, Style};
+use crate::model::{self, Checked, Scenario};
+use crate::source::{ImportError, SourceId, Sources, Span, read_text};
+use crate::syntax::{self, ast};
+
+/// A valid scenario: its checked model, the syntax tree it came from (for summaries and
+/// formatting) and the sources it was read from.
+#[derive(Debug)]
+pub struct Loaded {
+    pub sources: Sources,
+    pub file: ast::File,
+    pub scenario: Checked<Scenario>,
+}
+
+/// An invalid scenario (or one that cannot be read): every diagnostic, and the sources they
+/// point into.
+#[derive(Debug)]
+pub struct Failure {
+    pub sources: Sources,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Failure {
+    /// Every diagnostic and the closing "N errors; nothing was run" line.
+    pub fn render(&self, style: Style) -> String {
+        diag::render(&self.diagnostics, &self.sources, style)
+    }
+}
+
+/// Reads, parses and checks the scenario at `path` (shown in diagnostics as given). CSV
+/// imports are resolved relative to its folder.
+pub fn load(path: &Path) -> Result<Loaded, Failure> {
+    check(read(path)?)
+}
+
+/// Reads a scenario file into [`Sources`], or the failure to read it.
+pub fn read(path: &Path) -> Result<Sources, Failure> {
+    let shown = path.display().to_string();
+    let fail = |problem: Problem| Failure {
+        sources: Sources::in_memory(shown.clone(), String::new()),
+        diagnostics: vec![problem.at(SourceId::SCENARIO, Span::at(0))],
+    };
+    let text = read_text(path).map_err(|e| fail(unreadable(&shown, e)))?;
+    Sources::on_disk(path, text).map_err(|e| {
+        fail(unreadable(&shown, ImportError::Unreadable(e.to_string())))
+    })
+}
+
+/// Parses and checks the scenario held in `sources`.
+pub fn check(mut sources: Sources) -> Result<Loaded, Failure> {
+    let file = match syntax::parse(&sources.scenario().text) {
+        Ok(file) => file,
+        Err(diagnostics) => return Err(Failure { sources, diagnostics }),
+    };
+    match model::check(&file, &mut sources) {
+        Ok(scenario) => Ok(Loaded {
+            sources,
+            file,
+            scenario,
+        }),
+        Err(diagnostics) => Err(Failure { sources, diagnostics }),
+    }
+}
+
+fn unreadable(shown: &str, e: ImportError) -> Problem {
+    match e {
+        ImportError::NotText => Problem::new(
+            Code::NotText,
+            format!("`{shown}` is not a text file"),
+            "this file is not UTF-8 text",
+            "a scenario is a UTF-8 text file, usually named `*.fbs`",
+        ),
+        ImportError::TooLarge(bytes) => Problem::new(
+            Code::Unreadable,
+            format!("`{shown}` is too large ({bytes} bytes)"),
+            "this file",
+            "scenarios are small text files; check that this is the right file",
+        ),
+        ImportError::Unreadable(reason) => Problem::new(
+            Code::Unreadable,
+            format!("cannot read `{shown}`: {reason}"),
+            "this file",
+            "check the path; it is relative to the current folder",
+        ),
+        ImportError::Escapes | ImportError::NoFolder => unreachable!("only imports escape"),
+    }
+}

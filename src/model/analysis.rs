@@ -1,0 +1,211 @@
+//! The analysis wanted: methods, response sections with their points (Eq. 17's
+//! eccentricities e), and the time step, with the documented defaults.
+
+use crate::diag::{Code, Problem, did_you_mean};
+use crate::model::loads::section;
+use crate::model::units::{Dim, Slot};
+use crate::model::{Analysis, Ctx, DEFAULT_TIME_STEP, Deck, Method, Mode, Once, Point, Response, duplicate};
+use crate::source::{SourceId, Span};
+use crate::syntax::ast::{AnalysisStmt, Block, Name, PointRef};
+
+/// Allowed integration time steps, s: below 0.1 ms a crossing needs millions of steps, above
+/// 50 ms the footfall force (contact ≈ 0.7 s, five harmonics) is not resolved.
+const TIME_STEP: (f64, f64) = (1e-4, 0.05);
+
+pub fn check(cx: &mut Ctx, body: Option<&Block<AnalysisStmt>>, deck: Option<&Deck>, modes: Option<&[Mode]>) -> Option<Analysis> {
+    let mut method = Once::new("method");
+    let mut time_step = Once::new("time step");
+    let mut responses = Vec::new();
+    for stmt in body.map_or(&[][..], |b| &b.stmts) {
+        match &stmt.kind {
+            AnalysisStmt::Method(m) => method.set(cx, m, stmt.span),
+            AnalysisStmt::TimeStep(q) => time_step.set(cx, q, stmt.span),
+            AnalysisStmt::Response { section, points } => responses.push((section, points)),
+        }
+    }
+    let methods = match method.get() {
+        Some(names) => methods(cx, names),
+        None => Some(Method::ALL.to_vec()),
+    };
+    let time_step = match time_step.get() {
+        None => Some(DEFAULT_TIME_STEP),
+        Some(q) => cx.si(q, Slot::new("time step", Dim::Time)).and_then(|dt| {
+            let r = if (TIME_STEP.0..=TIME_STEP.1).contains(&dt) {
+                Ok(dt)
+            } else {
+                Err(Problem::new(
+                    Code::OutOfRange,
+                    "the time step must be between 0.1 ms and 50 ms",
+                    "outside 0.1 … 50 ms",
+                    "the default `time step 5 ms` resolves peaks within 0.2 %; leave it out unless you study convergence",
+                ))
+            };
+            cx.ok(r, q.span)
+        }),
+    };
+    let deck = deck?;
+    let responses = if responses.is_empty() {
+        default_response(deck, modes?)
+    } else {
+        let mut out = Vec::new();
+        let mut seen: Vec<(usize, Span)> = Vec::new();
+        let mut ok = true;
+        for (name, points) in responses {
+            let Some(s) = section(cx, deck, name) else {
+                ok = false;
+                continue;
+            };
+            if let Some((_, first)) = seen.iter().find(|(i, _)| *i == s) {
+                cx.errors.push(duplicate("response section", name, *first, SourceId::SCENARIO));
+                ok = false;
+                continue;
+            }
+            seen.push((s, name.span));
+            match response(cx, deck, s, points) {
+                Some(points) => out.push(Response { section: s, points }),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return None;
+        }
+        out
+    };
+    Some(Analysis {
+        methods: methods?,
+        responses,
+        time_step: time_step?,
+    })
+}
+
+fn methods(cx: &mut Ctx, names: &[Name]) -> Option<Vec<Method>> {
+    let mut out: Vec<(Method, Span)> = Vec::new();
+    let mut ok = true;
+    for n in names {
+        let Some(m) = Method::ALL.into_iter().find(|m| m.keyword() == n.text) else {
+            cx.error(unknown_method(n), n.span);
+            ok = false;
+            continue;
+        };
+        if let Some((_, first)) = out.iter().find(|(x, _)| *x == m) {
+            cx.errors.push(duplicate("method", n, *first, SourceId::SCENARIO));
+            ok = false;
+            continue;
+        }
+        out.push((m, n.span));
+    }
+    let mut methods: Vec<Method> = out.into_iter().map(|(m, _)| m).collect();
+    methods.sort();
+    ok.then_some(methods)
+}
+
+pub fn unknown_method(n: &Name) -> Problem {
+    Problem::new(
+        Code::UnknownMethod,
+        format!("unknown method `{}`", n.text),
+        "not an analysis method",
+        did_you_mean(&n.text, "methods", Method::ALL.map(Method::keyword)),
+    )
+}
+
+/// No `response` line: the section where the first mode's |φ_w| is largest (the first such
+/// section on ties), points A, G, C.
+fn default_response(deck: &Deck, modes: &[Mode]) -> Vec<Response> {
+    let phi = &modes[0].phi_w;
+    let mut best = 0;
+    for (i, p) in phi.iter().enumerate() {
+        if p.abs() > phi[best].abs() {
+            best = i;
+        }
+    }
+    vec![Response {
+        section: best,
+        points: edge_points(deck, best),
+    }]
+}
+
+fn edge_points(deck: &Deck, section: usize) -> Vec<Point> {
+    let s = &deck.sections[section];
+    vec![
+        Point { name: "A".into(), e: s.a },
+        Point { name: "G".into(), e: 0.0 },
+        Point { name: "C".into(), e: s.c },
+    ]
+}
+
+fn response(cx: &mut Ctx, deck: &Deck, s: usize, points: &[PointRef]) -> Option<Vec<Point>> {
+    if points.is_empty() {
+        return Some(edge_points(deck, s));
+    }
+    let sec = &deck.sections[s];
+    let mut out: Vec<Point> = Vec::new();
+    let mut spans: Vec<Span> = Vec::new();
+    let mut ok = true;
+    for p in points {
+        let name = p.name();
+        let e = match p {
+            PointRef::Named(n) => match n.text.as_str() {
+                "A" => Some(sec.a),
+                "G" => Some(0.0),
+                "C" => Some(sec.c),
+                other => match deck.offset_names.iter().position(|o| o == other) {
+                    Some(k) => Some(sec.offsets[k]),
+                    None => {
+                        let known = ["A", "G", "C"].into_iter().chain(deck.offset_names.iter().map(String::as_str));
+                        let hint = did_you_mean(other, "points", known);
+                        cx.error(
+                            Problem::new(
+                                Code::UnknownPoint,
+                                format!("unknown point `{other}`"),
+                                "not a point of the section",
+                                format!("{hint}; for another position write `point {other} 0.9 m` (offset from G)"),
+                            ),
+                            n.span,
+                        );
+                        None
+                    }
+                },
+            },
+            PointRef::Explicit { name, offset, .. } => {
+                if ["A", "G", "C"].contains(&name.text.as_str()) || deck.offset_names.contains(&name.text) {
+                    cx.error(
+                        Problem::new(
+                            Code::DuplicateName,
+                            format!("`{}` is already a point of the section", name.text),
+                            "a point of this name exists",
+                            format!("write `{}` alone, or give this point another name", name.text),
+                        ),
+                        name.span,
+                    );
+                    None
+                } else {
+                    cx.si(offset, Slot::new("point", Dim::Length)).and_then(|e| {
+                        let r = if (sec.a..=sec.c).contains(&e) {
+                            Ok(e)
+                        } else {
+                            Err(Problem::new(
+                                Code::OutOfRange,
+                                format!("point `{}` is off the deck at section `{}`", name.text, sec.name),
+                                format!("outside A … C = {} … {} m", sec.a, sec.c),
+                                "a point's offset is measured from G, positive towards C, and lies between A and C",
+                            ))
+                        };
+                        cx.ok(r, offset.span)
+                    })
+                }
+            }
+        };
+        let Some(e) = e else {
+            ok = false;
+            continue;
+        };
+        if let Some(k) = out.iter().position(|q| q.name == name.text) {
+            cx.errors.push(duplicate("point", name, spans[k], SourceId::SCENARIO));
+            ok = false;
+            continue;
+        }
+        out.push(Point { name: name.text.clone(), e });
+        spans.push(p.span());
+    }
+    ok.then_some(out)
+}

@@ -1,0 +1,339 @@
+//! The deck: cross-sections along the walking axis (Section 3.2 of the reference paper),
+//! from an inline or CSV table, with stations, masses, inertias and edge offsets checked.
+
+use crate::diag::{Code, Problem};
+use crate::model::table::{self, Table};
+use crate::model::units::{Dim, Slot, finite, unit_for};
+use crate::model::{Ctx, Deck, Once, Section, duplicate, missing};
+use crate::syntax::ast::{self, Block, DeckStmt};
+
+/// Point names that a deck column may not take: G is the centre of mass itself.
+const RESERVED: &[&str] = &["G", "centreline"];
+
+/// What each deck column means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    Station,
+    Mass,
+    MassPerLength,
+    Inertia,
+    RadiusOfGyration,
+    A,
+    C,
+    Width,
+    /// An extra named offset from G (e.g. `B` for the shear centre).
+    Offset,
+}
+
+impl Role {
+    fn of(name: &str) -> Option<(Role, Dim)> {
+        Some(match name {
+            "station" => (Role::Station, Dim::Length),
+            "mass" => (Role::Mass, Dim::Mass),
+            "mass_per_length" => (Role::MassPerLength, Dim::MassPerLength),
+            "inertia" => (Role::Inertia, Dim::Inertia),
+            "radius_of_gyration" => (Role::RadiusOfGyration, Dim::Length),
+            "A" => (Role::A, Dim::Length),
+            "C" => (Role::C, Dim::Length),
+            "width" => (Role::Width, Dim::Length),
+            _ => return None,
+        })
+    }
+}
+
+const COLUMNS_HELP: &str = "deck columns are `station m`, `mass kg` (or `mass_per_length kg/m`), `inertia kg*m^2` (or `radius_of_gyration m`), `A m`, `C m`, optionally `width m`, and extra named offsets in a length unit";
+
+pub fn check(cx: &mut Ctx, body: &Block<DeckStmt>) -> Option<Deck> {
+    let mut sections = Once::new("sections");
+    for stmt in &body.stmts {
+        let DeckStmt::Sections(t) = &stmt.kind;
+        sections.set(cx, t, stmt.span);
+    }
+    let Some(t) = sections.get() else {
+        cx.error(
+            missing("sections", "the deck", "sections (station m, mass kg, inertia kg*m^2, A m, C m) { … }"),
+            body.open.to(body.close),
+        );
+        return None;
+    };
+    let table = table::resolve(cx, t)?;
+    let roles = roles(cx, &table)?;
+    sections_of(cx, &table, &roles)
+}
+
+/// The role and SI factor of every column, or `None` after reporting what is wrong.
+fn roles(cx: &mut Ctx, table: &Table) -> Option<Vec<(Role, f64)>> {
+    let mut out = Vec::new();
+    let mut ok = true;
+    for c in &table.columns {
+        let known = Role::of(&c.name.text);
+        let (role, dim) = known.unwrap_or((Role::Offset, Dim::Length));
+        let slot = Slot::new(column_keyword(&c.name.text), dim);
+        let Some(unit) = &c.unit else {
+            let help = if known.is_some() {
+                format!("write the unit after the column name, e.g. `{} {}`", c.name.text, dim.si())
+            } else {
+                COLUMNS_HELP.to_owned()
+            };
+            table.error(
+                cx,
+                Problem::new(
+                    if known.is_some() { Code::BareNumber } else { Code::UnknownColumn },
+                    if known.is_some() {
+                        format!("missing unit for column `{}`: expected {} ({})", c.name.text, dim.noun(), dim.si())
+                    } else {
+                        format!("unknown deck column `{}`", c.name.text)
+                    },
+                    "this column has no unit",
+                    help,
+                ),
+                c.span,
+            );
+            ok = false;
+            continue;
+        };
+        match unit_for(unit, slot, None) {
+            Ok(u) if role == Role::Offset && RESERVED.contains(&c.name.text.as_str()) => {
+                let _ = u;
+                table.error(
+                    cx,
+                    Problem::new(
+                        Code::NotAllowedHere,
+                        format!("`{}` cannot be a deck column", c.name.text),
+                        "a reserved point name",
+                        "G is the centre of mass (offset 0) and the centreline lies midway between A and C; name the offset differently",
+                    ),
+                    c.name.span,
+                );
+                ok = false;
+            }
+            Ok(u) => out.push((role, u.to_si)),
+            Err(p) if known.is_none() && p.code == Code::WrongDimension => {
+                table.error(
+                    cx,
+                    Problem::new(
+                        Code::UnknownColumn,
+                        format!("unknown deck column `{}`", c.name.text),
+                        "not a deck column, and not an offset (its unit is not a length)",
+                        COLUMNS_HELP,
+                    ),
+                    c.span,
+                );
+                ok = false;
+            }
+            Err(p) => {
+                table.error(cx, p, unit.span);
+                ok = false;
+            }
+        }
+    }
+    if !ok {
+        return None;
+    }
+    let has = |r: Role| out.iter().any(|(x, _)| *x == r);
+    let mut require = |role: Role, alt: Option<Role>, what: &str| {
+        let count = has(role) as u8 + alt.is_some_and(has) as u8;
+        if count == 0 {
+            let p = Problem::new(
+                Code::MissingStatement,
+                format!("missing deck column `{what}`"),
+                "this header",
+                COLUMNS_HELP,
+            );
+            table.error(cx, p, table.header);
+            false
+        } else if count == 2 {
+            let p = Problem::new(
+                Code::Conflict,
+                format!("both `{what}` columns given"),
+                "this header",
+                "give the mass (inertia) of each section one way only",
+            );
+            table.error(cx, p, table.header);
+            false
+        } else {
+            true
+        }
+    };
+    let all = [
+        require(Role::Station, None, "station"),
+        require(Role::Mass, Some(Role::MassPerLength), "mass` or `mass_per_length"),
+        require(Role::Inertia, Some(Role::RadiusOfGyration), "inertia` or `radius_of_gyration"),
+        require(Role::A, None, "A"),
+        require(Role::C, None, "C"),
+    ];
+    all.iter().all(|x| *x).then_some(out)
+}
+
+/// The keyword shown in unit hints for a column.
+fn column_keyword(name: &str) -> &'static str {
+    match name {
+        "station" => "station",
+        "mass" => "mass",
+        "mass_per_length" => "mass_per_length",
+        "inertia" => "inertia",
+        "radius_of_gyration" => "radius_of_gyration",
+        "A" => "A",
+        "C" => "C",
+        "width" => "width",
+        _ => "offset",
+    }
+}
+
+fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Deck> {
+    let col = |r: Role| roles.iter().position(|(x, _)| *x == r);
+    let offset_cols: Vec<usize> = (0..roles.len()).filter(|&i| roles[i].0 == Role::Offset).collect();
+    let errors_before = cx.errors.len();
+    let mut sections: Vec<Section> = Vec::with_capacity(table.rows.len());
+    let mut spans: Vec<&table::Row> = Vec::with_capacity(table.rows.len());
+    let mut names = std::collections::HashMap::with_capacity(table.rows.len());
+    for row in &table.rows {
+        if let Some(first) = names.insert(row.name.text.as_str(), row.name.span) {
+            cx.errors.push(duplicate("section", &row.name, first, table.source));
+            names.insert(row.name.text.as_str(), first);
+        }
+        let mut value = |r: Role| col(r).map(|i| cell_si(cx, table, &row.cells[i], roles[i].1));
+        let station = value(Role::Station).unwrap_or(f64::NAN);
+        let mass = value(Role::Mass).or_else(|| value(Role::MassPerLength));
+        let inertia = value(Role::Inertia).or_else(|| value(Role::RadiusOfGyration));
+        let a = value(Role::A).unwrap_or(f64::NAN);
+        let c = value(Role::C).unwrap_or(f64::NAN);
+        let width = value(Role::Width);
+        let offsets: Vec<f64> = offset_cols
+            .iter()
+            .map(|&i| cell_si(cx, table, &row.cells[i], roles[i].1))
+            .collect();
+        let cell = |r: Role| row.cells[col(r).unwrap()].span;
+        let positive = |cx: &mut Ctx, v: Option<f64>, r: Role, what: &str| {
+            if v.is_some_and(|v| v <= 0.0) {
+                let p = Problem::new(
+                    Code::OutOfRange,
+                    format!("{what} of section `{}` must be positive", row.name.text),
+                    format!("{what} ≤ 0"),
+                    format!("every section has a positive {what}; check the sign and the column order"),
+                );
+                table.error(cx, p, cell(r));
+            }
+        };
+        let (mass_role, inertia_role) = (
+            if col(Role::Mass).is_some() { Role::Mass } else { Role::MassPerLength },
+            if col(Role::Inertia).is_some() { Role::Inertia } else { Role::RadiusOfGyration },
+        );
+        positive(cx, mass, mass_role, "mass");
+        positive(cx, inertia, inertia_role, if inertia_role == Role::Inertia { "inertia" } else { "radius of gyration" });
+        if a >= 0.0 || c <= 0.0 {
+            let (r, what) = if a >= 0.0 { (Role::A, "A") } else { (Role::C, "C") };
+            let p = Problem::new(
+                Code::EdgeOrder,
+                format!("edge offsets of section `{}` must satisfy A < 0 < C", row.name.text),
+                format!("{what} is on the wrong side of G"),
+                "A (inner edge) and C (outer edge) are measured from the centre of mass G, positive towards C: A is negative, C positive",
+            );
+            table.error(cx, p, cell(r));
+        }
+        if let Some(w) = width {
+            if (w - (c - a)).abs() > 0.01 * w.abs() {
+                let p = Problem::new(
+                    Code::Conflict,
+                    format!("width of section `{}` disagrees with C − A = {:.4} m", row.name.text, c - a),
+                    format!("width {w} m"),
+                    "the width is derived as C − A; correct it or leave the `width` column out",
+                );
+                table.error(cx, p, cell(Role::Width));
+            }
+        }
+        if let (Some(prev), Some(prev_row)) = (sections.last(), spans.last()) {
+            if station <= prev.station {
+                let p = Problem::new(
+                    Code::StationOrder,
+                    format!("station of `{}` does not increase", row.name.text),
+                    format!("{station} m after {} m", prev.station),
+                    "stations increase strictly from one section to the next; sort the rows by station",
+                );
+                cx.errors.push(
+                    p.at(table.source, cell(Role::Station))
+                        .note(prev_row.cells[col(Role::Station).unwrap()].span, "previous section"),
+                );
+            }
+        }
+        sections.push(Section {
+            name: row.name.text.clone(),
+            station,
+            mass: mass.unwrap_or(f64::NAN),
+            inertia: inertia.unwrap_or(f64::NAN),
+            a,
+            c,
+            offsets,
+        });
+        spans.push(row);
+    }
+    if sections.len() < 2 && cx.errors.len() == errors_before {
+        let p = Problem::new(
+            Code::TooFewSections,
+            format!("the deck has {} section{}", sections.len(), if sections.len() == 1 { "" } else { "s" }),
+            "at least two sections are needed",
+            "give one row per cross-section, from the first support to the last",
+        );
+        table.error(cx, p, table.header);
+    }
+    if cx.errors.len() > errors_before {
+        return None;
+    }
+    if col(Role::MassPerLength).is_some() {
+        let tributary = tributary_lengths(&sections);
+        for (s, l) in sections.iter_mut().zip(tributary) {
+            s.mass *= l;
+        }
+    }
+    if col(Role::RadiusOfGyration).is_some() {
+        for s in &mut sections {
+            s.inertia = s.mass * s.inertia * s.inertia;
+        }
+    }
+    let offset_names = offset_cols.iter().map(|&i| table.columns[i].name.text.clone()).collect();
+    Some(Deck { sections, offset_names })
+}
+
+/// A cell in SI units, or NaN with the problem recorded.
+fn cell_si(cx: &mut Ctx, table: &Table, cell: &ast::Number, to_si: f64) -> f64 {
+    match finite(cell) {
+        Ok(v) => v * to_si,
+        Err(p) => {
+            table.error(cx, p, cell.span);
+            f64::NAN
+        }
+    }
+}
+
+/// Half the distance to each neighbour: the length of deck a section's mass stands for.
+fn tributary_lengths(sections: &[Section]) -> Vec<f64> {
+    let n = sections.len();
+    (0..n)
+        .map(|i| {
+            let before = if i > 0 { sections[i].station - sections[i - 1].station } else { 0.0 };
+            let after = if i + 1 < n { sections[i + 1].station - sections[i].station } else { 0.0 };
+            0.5 * (before + after)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tributary_lengths_split_each_span_in_half() {
+        let s = |station| Section {
+            name: String::new(),
+            station,
+            mass: 1.0,
+            inertia: 1.0,
+            a: -1.0,
+            c: 1.0,
+            offsets: vec![],
+        };
+        let l = tributary_lengths(&[s(0.0), s(2.0), s(6.0)]);
+        assert_eq!(l, vec![1.0, 3.0, 2.0]);
+        assert_eq!(l.iter().sum::<f64>(), 6.0);
+    }
+}

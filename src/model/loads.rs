@@ -1,0 +1,531 @@
+//! Load cases: single pedestrians on a path (the specification's walk semantics) and Social
+//! Force crowds kept at constant density (Section 4.2 of the reference paper).
+
+use std::collections::HashMap;
+
+use crate::diag::{Code, Problem, did_you_mean};
+use crate::model::modes::not_positive;
+use crate::model::units::{self, Dim, Slot};
+use crate::model::{
+    Crowd, Ctx, DEFAULT_SEED, DEFAULT_WARMUP, Deck, DeckLine, Direction, GRAVITY, LoadCase,
+    LogNormal, Normal, Once, Pacing, Path, Pedestrian, duplicate, missing,
+};
+use crate::source::{SourceId, Span};
+use crate::syntax::ast::{
+    self, CrowdStmt, Distribution, Item, ItemKind, Name, PedestrianStmt, Quantity, Values,
+};
+
+/// Weidmann's jam density, ped/m²: the walking speed is zero there, so no flow is left.
+pub const JAM_DENSITY: f64 = 5.4;
+
+/// Most values a list or range may expand to.
+pub const MAX_VALUES: usize = 1000;
+
+/// Longest analysed crowd duration and warm-up, s.
+const MAX_DURATION: f64 = 3600.0;
+const MAX_WARMUP: f64 = 600.0;
+
+/// Most Monte Carlo runs per density.
+const MAX_RUNS: u64 = 100_000;
+
+pub fn check(cx: &mut Ctx, items: &[&Item], deck: Option<&Deck>) -> Option<Vec<LoadCase>> {
+    let mut names: HashMap<&str, Span> = HashMap::new();
+    let mut out = Vec::with_capacity(items.len());
+    let mut ok = true;
+    for item in items {
+        let case = match &item.kind {
+            ItemKind::Pedestrian { name, body } => {
+                register(cx, &mut names, name);
+                pedestrian(cx, name, body, deck).map(LoadCase::Pedestrian)
+            }
+            ItemKind::Crowd { name, body } => {
+                register(cx, &mut names, name);
+                crowd(cx, name, body).map(LoadCase::Crowd)
+            }
+            _ => unreachable!("only load cases are passed here"),
+        };
+        match case {
+            Some(c) => out.push(c),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+fn register<'a>(cx: &mut Ctx, names: &mut HashMap<&'a str, Span>, name: &'a Name) {
+    if let Some(first) = names.insert(&name.text, name.span) {
+        cx.errors.push(duplicate("load case", name, first, SourceId::SCENARIO));
+        names.insert(&name.text, first);
+    }
+}
+
+fn positive(cx: &mut Ctx, q: &Quantity, slot: Slot, hint: &str) -> Option<f64> {
+    let v = cx.si(q, slot)?;
+    let r = if v > 0.0 { Ok(v) } else { Err(not_positive(slot.keyword, hint)) };
+    cx.ok(r, q.span)
+}
+
+fn pedestrian(cx: &mut Ctx, name: &Name, body: &ast::Block<PedestrianStmt>, deck: Option<&Deck>) -> Option<Pedestrian> {
+    let mut mass = Once::new("mass");
+    let mut weight = Once::new("weight");
+    let mut speed = Once::new("speed");
+    let mut pacing = Once::new("pacing");
+    let mut path = Once::new("path");
+    let mut step_width = Once::new("step width");
+    let mut route = Once::new("from … to");
+    for stmt in &body.stmts {
+        match &stmt.kind {
+            PedestrianStmt::Mass(q) => mass.set(cx, q, stmt.span),
+            PedestrianStmt::Weight(q) => weight.set(cx, q, stmt.span),
+            PedestrianStmt::Speed(q) => speed.set(cx, q, stmt.span),
+            PedestrianStmt::Pacing(q) => pacing.set(cx, q, stmt.span),
+            PedestrianStmt::Path(p) => path.set(cx, p, stmt.span),
+            PedestrianStmt::StepWidth(q) => step_width.set(cx, q, stmt.span),
+            PedestrianStmt::Route { .. } => route.set(cx, &stmt.kind, stmt.span),
+        }
+    }
+    let block = name.span.to(body.close);
+    let what = format!("pedestrian `{}`", name.text);
+    let weight = match (mass.get(), weight.get()) {
+        (Some(_), Some(_)) => {
+            let p = Problem::new(
+                Code::Conflict,
+                format!("both `mass` and `weight` given for {what}"),
+                "weight given here as well",
+                "give the mass (its weight is mass × 9.81 m/s²) or the weight, not both",
+            );
+            cx.errors.push(
+                p.at(SourceId::SCENARIO, weight.span().unwrap())
+                    .note(mass.span().unwrap(), "mass given here"),
+            );
+            None
+        }
+        (Some(m), None) => positive(cx, m, Slot::new("mass", Dim::Mass), "the walker's body mass, e.g. `mass 75 kg`").map(|m| m * GRAVITY),
+        (None, Some(w)) => positive(cx, w, Slot::new("weight", Dim::Force), "the walker's weight, e.g. `weight 736 N`"),
+        (None, None) => {
+            cx.error(missing("mass", &what, "mass 75 kg"), block);
+            None
+        }
+    };
+    let speed = match speed.get() {
+        Some(q) => positive(cx, q, Slot::new("speed", Dim::Speed), "a walking speed, e.g. `speed 1.34 m/s`"),
+        None => {
+            cx.error(missing("speed", &what, "speed 1.34 m/s"), block);
+            None
+        }
+    };
+    let pacing = match pacing.get() {
+        Some(q) => positive(cx, q, Slot::new("pacing", Dim::Frequency), "a pacing frequency, e.g. `pacing 1.9 Hz`").map(Pacing::Given),
+        None => Some(Pacing::FromSpeed),
+    };
+    let path = match path.get() {
+        Some(p) => deck.and_then(|d| path_of(cx, p, d)),
+        None => {
+            cx.error(missing("path", &what, "path along C"), block);
+            None
+        }
+    };
+    let step_width = match step_width.get() {
+        None => Some(0.0),
+        Some(q) => cx.si(q, Slot::new("step width", Dim::Length)).and_then(|w| {
+            let narrowest = deck.map_or(f64::INFINITY, narrowest);
+            let r = if (0.0..narrowest).contains(&w) {
+                Ok(w)
+            } else {
+                Err(Problem::new(
+                    Code::OutOfRange,
+                    "step width must be at least 0 m and less than the deck width",
+                    format!("outside 0 … {narrowest:.3} m"),
+                    "the step width is the lateral distance between left and right footfalls, typically `step width 0.2 m`",
+                ))
+            };
+            cx.ok(r, q.span)
+        }),
+    };
+    let (start, end) = match (route.get(), deck) {
+        (Some(PedestrianStmt::Route { from, to }), Some(d)) => {
+            let s = section(cx, d, from);
+            let e = section(cx, d, to);
+            match (s, e) {
+                (Some(s), Some(e)) if s == e => {
+                    cx.error(
+                        Problem::new(
+                            Code::OutOfRange,
+                            "the walk starts and ends at the same section",
+                            "from and to are the same",
+                            "give two different sections, e.g. `from S0 to S37`",
+                        ),
+                        from.span.to(to.span),
+                    );
+                    (None, None)
+                }
+                r => r,
+            }
+        }
+        (_, Some(d)) => (Some(0), Some(d.sections.len() - 1)),
+        _ => (None, None),
+    };
+    Some(Pedestrian {
+        name: name.text.clone(),
+        weight: weight?,
+        speed: speed?,
+        pacing: pacing?,
+        path: path?,
+        step_width: step_width?,
+        start: start?,
+        end: end?,
+    })
+}
+
+/// The narrowest deck width C − A, m.
+fn narrowest(deck: &Deck) -> f64 {
+    deck.sections.iter().map(|s| s.c - s.a).fold(f64::INFINITY, f64::min)
+}
+
+/// The index of a named section, or `None` with "did you mean".
+pub fn section(cx: &mut Ctx, deck: &Deck, name: &Name) -> Option<usize> {
+    let found = deck.sections.iter().position(|s| s.name == name.text);
+    if found.is_none() {
+        let known = deck.sections.iter().map(|s| s.name.as_str());
+        cx.error(
+            Problem::new(
+                Code::UnknownSection,
+                format!("unknown section `{}`", name.text),
+                "not declared in `deck`",
+                did_you_mean(&name.text, "sections", known),
+            ),
+            name.span,
+        );
+    }
+    found
+}
+
+fn path_of(cx: &mut Ctx, path: &ast::Path, deck: &Deck) -> Option<Path> {
+    match path {
+        ast::Path::Along { line, inset } => {
+            let l = match line.text.as_str() {
+                "A" => DeckLine::A,
+                "C" => DeckLine::C,
+                "G" => DeckLine::G,
+                "centreline" => DeckLine::Centreline,
+                other => {
+                    let help = did_you_mean(other, "deck lines", ["A", "C", "G", "centreline"]);
+                    cx.error(
+                        Problem::new(
+                            Code::UnknownKeyword,
+                            format!("unknown deck line `{other}`"),
+                            "not a line along the deck",
+                            format!("{help}; for another lateral position write `path offset 0.8 m`"),
+                        ),
+                        line.span,
+                    );
+                    return None;
+                }
+            };
+            let Some(q) = inset else {
+                return Some(Path::Along { line: l, inset: 0.0 });
+            };
+            if matches!(l, DeckLine::G | DeckLine::Centreline) {
+                cx.error(
+                    Problem::new(
+                        Code::NotAllowedHere,
+                        format!("`inset` is only meaningful along an edge, not along {}", line.text),
+                        "inset from what edge?",
+                        "an inset moves a path along A or C towards the centreline; for another position write `path offset 0.3 m`",
+                    ),
+                    q.span,
+                );
+                return None;
+            }
+            let inset = cx.si(q, Slot::new("inset", Dim::Length))?;
+            let half = narrowest(deck) / 2.0;
+            let r = if (0.0..half).contains(&inset) {
+                Ok(Path::Along { line: l, inset })
+            } else {
+                Err(Problem::new(
+                    Code::OutOfRange,
+                    "the inset must keep the path between the edge and the centreline",
+                    format!("outside 0 … {half:.3} m"),
+                    "the inset is measured from the edge towards the centreline and must be less than half the narrowest deck width",
+                ))
+            };
+            cx.ok(r, q.span)
+        }
+        ast::Path::Offset(v) => {
+            let mut offsets = values(cx, v, Slot::new("offset", Dim::Length))?;
+            let lo = deck.sections.iter().map(|s| s.a).fold(f64::INFINITY, f64::min);
+            let hi = deck.sections.iter().map(|s| s.c).fold(f64::NEG_INFINITY, f64::max);
+            if let Some(bad) = offsets.iter().find(|o| !(lo..=hi).contains(*o)) {
+                cx.error(
+                    Problem::new(
+                        Code::OutOfRange,
+                        format!("offset {bad} m is off the deck at every section"),
+                        format!("outside {lo} … {hi} m"),
+                        "offsets are measured from G, positive towards C, and lie between the edges A and C",
+                    ),
+                    values_span(v),
+                );
+                return None;
+            }
+            offsets.sort_by(f64::total_cmp);
+            offsets.dedup();
+            Some(if offsets.len() == 1 { Path::Offset(offsets[0]) } else { Path::Sweep(offsets) })
+        }
+    }
+}
+
+fn values_span(v: &Values) -> Span {
+    match v {
+        Values::Range(r) => r.span,
+        Values::List(l) => l[0].span.to(l[l.len() - 1].span),
+    }
+}
+
+/// A value, list or range in SI units. A bare number borrows the unit of the last number
+/// (`0.2 to 1.5 step 0.1 ped/m^2`, `0.5, 1.0 ped/m^2`).
+pub fn values(cx: &mut Ctx, v: &Values, slot: Slot) -> Option<Vec<f64>> {
+    let text = cx.sources.scenario().text.clone();
+    let convert = |cx: &mut Ctx, q: &Quantity, last: &Quantity| {
+        let r = units::si(q, slot, last.unit.as_ref(), &text);
+        let span = if q.unit.is_some() || last.unit.is_some() { q.span } else { q.number.span };
+        cx.ok(r, span)
+    };
+    match v {
+        Values::List(list) => {
+            let last = &list[list.len() - 1];
+            let out: Vec<Option<f64>> = list.iter().map(|q| convert(cx, q, last)).collect();
+            if out.len() > MAX_VALUES {
+                cx.error(too_many(out.len()), values_span(v));
+                return None;
+            }
+            out.into_iter().collect()
+        }
+        Values::Range(r) => {
+            let start = convert(cx, &r.start, &r.step);
+            let end = convert(cx, &r.end, &r.step);
+            let step = convert(cx, &r.step, &r.step);
+            let values = expand(start?, end?, step?);
+            cx.ok(values, r.span)
+        }
+    }
+}
+
+fn too_many(n: usize) -> Problem {
+    Problem::new(
+        Code::BadRange,
+        format!("{n} values are too many"),
+        format!("more than {MAX_VALUES} values"),
+        "use a coarser step: every value is a separate analysis",
+    )
+}
+
+/// `start to end step step`: inclusive of `end` when the step divides the span (to 1e-9).
+pub fn expand(start: f64, end: f64, step: f64) -> Result<Vec<f64>, Problem> {
+    let bad = |message: &str, help: &str| Problem::new(Code::BadRange, message, "this range", help);
+    if step <= 0.0 {
+        return Err(bad("the step of a range must be positive", "write e.g. `0.2 to 1.5 step 0.1 ped/m^2`"));
+    }
+    if end <= start {
+        return Err(bad(
+            "a range must go from a smaller to a larger value",
+            "write the smaller value first; for one value write it alone",
+        ));
+    }
+    let steps = (end - start) / step;
+    let whole = steps.round();
+    let divides = (steps - whole).abs() <= 1e-9 * whole.max(1.0);
+    let n = if divides { whole } else { steps.floor() };
+    if n + 1.0 > MAX_VALUES as f64 {
+        return Err(too_many((n + 1.0).min(1e18) as usize));
+    }
+    let n = n as usize;
+    let mut out: Vec<f64> = (0..=n).map(|i| start + i as f64 * step).collect();
+    if divides {
+        out[n] = end;
+    }
+    Ok(out)
+}
+
+fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crowd> {
+    let mut density = Once::new("density");
+    let mut runs = Once::new("runs");
+    let mut speed = Once::new("speed");
+    let mut mass = Once::new("mass");
+    let mut duration = Once::new("duration");
+    let mut warmup = Once::new("warmup");
+    let mut seed = Once::new("seed");
+    let mut direction = Once::new("direction");
+    for stmt in &body.stmts {
+        match &stmt.kind {
+            CrowdStmt::Density(v) => density.set(cx, v, stmt.span),
+            CrowdStmt::Runs(n) => runs.set(cx, n, stmt.span),
+            CrowdStmt::Speed(d) => speed.set(cx, d, stmt.span),
+            CrowdStmt::Mass(d) => mass.set(cx, d, stmt.span),
+            CrowdStmt::Duration(q) => duration.set(cx, q, stmt.span),
+            CrowdStmt::Warmup(q) => warmup.set(cx, q, stmt.span),
+            CrowdStmt::Seed(n) => seed.set(cx, n, stmt.span),
+            CrowdStmt::Forward | CrowdStmt::Both(_) => direction.set(cx, &stmt.kind, stmt.span),
+        }
+    }
+    let block = name.span.to(body.close);
+    let what = format!("crowd `{}`", name.text);
+    let densities = match density.get() {
+        Some(v) => values(cx, v, Slot::new("density", Dim::Density)).and_then(|d| {
+            let bad = d.iter().find(|x| !(**x > 0.0 && **x < JAM_DENSITY));
+            let r = match bad {
+                None => Ok(d),
+                Some(x) => Err(Problem::new(
+                    Code::OutOfRange,
+                    format!("density {x} ped/m² is outside 0 … {JAM_DENSITY} ped/m²"),
+                    "not a walking crowd",
+                    format!("densities are positive and below Weidmann's jam density of {JAM_DENSITY} ped/m², where walking stops"),
+                )),
+            };
+            cx.ok(r, values_span(v))
+        }),
+        None => {
+            cx.error(missing("density", &what, "density 0.2 to 1.5 step 0.1 ped/m^2"), block);
+            None
+        }
+    };
+    let runs = match runs.get() {
+        Some(n) => whole(cx, n, "runs", 1, MAX_RUNS).map(|r| r as u32),
+        None => {
+            cx.error(missing("runs", &what, "runs 150"), block);
+            None
+        }
+    };
+    let speed = match speed.get() {
+        Some(d) => distribution(cx, d, "normal", Slot::new("speed", Dim::Speed)).map(|(mean, sd)| Normal { mean, sd }),
+        None => {
+            cx.error(missing("speed", &what, "speed normal(1.34 m/s, 0.26 m/s)"), block);
+            None
+        }
+    };
+    let mass = match mass.get() {
+        Some(d) => distribution(cx, d, "lognormal", Slot::new("mass", Dim::Mass)).map(|(mean, sd)| LogNormal { mean, sd }),
+        None => {
+            cx.error(missing("mass", &what, "mass lognormal(73.85 kg, 15.68 kg)"), block);
+            None
+        }
+    };
+    let duration = match duration.get() {
+        Some(q) => bounded(cx, q, Slot::new("duration", Dim::Time), false, MAX_DURATION),
+        None => {
+            cx.error(missing("duration", &what, "duration 120 s"), block);
+            None
+        }
+    };
+    let warmup = match warmup.get() {
+        Some(q) => bounded(cx, q, Slot::new("warmup", Dim::Time), true, MAX_WARMUP),
+        None => Some(DEFAULT_WARMUP),
+    };
+    let seed = match seed.get() {
+        Some(n) => whole(cx, n, "seed", 0, u64::MAX),
+        None => Some(DEFAULT_SEED),
+    };
+    let direction = match direction.get() {
+        None | Some(CrowdStmt::Forward) => Some(Direction::Forward),
+        Some(CrowdStmt::Both(q)) => cx.si(q, Slot::new("both", Dim::Percent)).and_then(|f| {
+            let r = if f > 0.0 && f < 1.0 {
+                Ok(Direction::Both { reverse_fraction: f })
+            } else {
+                Err(Problem::new(
+                    Code::OutOfRange,
+                    "the share walking backwards must be between 0 % and 100 %",
+                    "outside 0 … 100 %",
+                    "write the share of pedestrians walking towards decreasing stations, e.g. `direction both 50 %`",
+                ))
+            };
+            cx.ok(r, q.span)
+        }),
+        Some(_) => unreachable!("only directions are stored here"),
+    };
+    Some(Crowd {
+        name: name.text.clone(),
+        densities: densities?,
+        runs: runs?,
+        speed: speed?,
+        mass: mass?,
+        duration: duration?,
+        warmup: warmup?,
+        seed: seed?,
+        direction: direction?,
+    })
+}
+
+/// A time in `(0, max]`, or `[0, max]` when zero is allowed.
+fn bounded(cx: &mut Ctx, q: &Quantity, slot: Slot, zero: bool, max: f64) -> Option<f64> {
+    let v = cx.si(q, slot)?;
+    let ok = (v > 0.0 || zero && v == 0.0) && v <= max;
+    let r = if ok {
+        Ok(v)
+    } else {
+        Err(Problem::new(
+            Code::OutOfRange,
+            format!("{} must be {} and at most {max} s", slot.keyword, if zero { "at least 0 s" } else { "positive" }),
+            "outside the allowed range",
+            format!("give the {} in seconds, e.g. `{} {} s`", slot.keyword, slot.keyword, if zero { 20 } else { 120 }),
+        ))
+    };
+    cx.ok(r, q.span)
+}
+
+/// A whole number in `min..=max` written without a fraction or exponent.
+fn whole(cx: &mut Ctx, n: &ast::Number, what: &str, min: u64, max: u64) -> Option<u64> {
+    let text = &cx.text()[n.span.range()];
+    let digits = text.strip_prefix('+').unwrap_or(text);
+    let parsed = if digits.bytes().all(|b| b.is_ascii_digit()) { digits.parse::<u64>().ok() } else { None };
+    let r = match parsed {
+        Some(v) if (min..=max).contains(&v) => Ok(v),
+        _ => Err(Problem::new(
+            Code::NotInteger,
+            format!("`{what}` must be a whole number from {min} to {max}"),
+            "not a whole number in range",
+            format!("write e.g. `{what} {}`", if what == "seed" { 2025 } else { 150 }),
+        )),
+    };
+    cx.ok(r, n.span)
+}
+
+/// `normal(mean, sd)` / `lognormal(mean, sd)` with a positive mean and sd.
+fn distribution(cx: &mut Ctx, d: &Distribution, kind: &str, slot: Slot) -> Option<(f64, f64)> {
+    if d.kind.text != kind {
+        cx.error(
+            Problem::new(
+                Code::UnknownKeyword,
+                format!("`{}` takes a `{kind}` distribution, found `{}`", slot.keyword, d.kind.text),
+                format!("expected `{kind}`"),
+                format!("write `{} {kind}(mean, sd)`: the specification fixes the distribution of each crowd property", slot.keyword),
+            ),
+            d.kind.span,
+        );
+        return None;
+    }
+    let mean = positive(cx, &d.mean, slot, "a positive mean");
+    let sd = positive(cx, &d.sd, Slot::new("standard deviation", slot.dim), "a positive standard deviation");
+    Some((mean?, sd?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_include_the_end_when_the_step_divides_the_span() {
+        let d = expand(0.2, 1.5, 0.1).unwrap();
+        assert_eq!(d.len(), 14);
+        assert_eq!(d[13], 1.5);
+        assert!((d[5] - 0.7).abs() < 1e-12);
+        let o = expand(-1.81, 2.19, 0.25).unwrap();
+        assert_eq!((o.len(), o[16]), (17, 2.19));
+        assert_eq!(expand(0.0, 1.0, 0.3).unwrap(), vec![0.0, 0.3, 0.6, 0.8999999999999999]);
+    }
+
+    #[test]
+    fn bad_ranges_are_errors() {
+        assert_eq!(expand(0.0, 1.0, 0.0).unwrap_err().code, Code::BadRange);
+        assert_eq!(expand(1.0, 0.0, 0.1).unwrap_err().code, Code::BadRange);
+        assert_eq!(expand(0.0, 1e12, 1e-3).unwrap_err().code, Code::BadRange);
+    }
+}
