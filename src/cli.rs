@@ -38,12 +38,12 @@ impl From<Exit> for ExitCode {
     version,
     about = "Footbridge vibration serviceability from one scenario file",
     long_about = "Footbridge vibration serviceability from one scenario file.\n\n\
-        A `.fbs` scenario describes the deck's cross-sections, its vertical modes (with their \
-        torsional part), pedestrian load cases, the analysis wanted and the checks the \
-        footbridge must satisfy. fbs checks it with units, runs the bending-only, coupled \
-        bending-torsion and multiplication-factor analyses, and reports pass or fail.",
-    after_help = "Exit status: 0 all well, 1 a file would be reformatted, 2 an invalid scenario \
-        or command line (nothing was run), 3 an internal error.\n\
+        A `.fbs` scenario describes the deck's cross-sections, its vertical modes (with their\n\
+        torsional part), pedestrian load cases, the analysis wanted and the checks the\n\
+        footbridge must satisfy. `fbs check` validates every unit, name and value and shows\n\
+        what fbs understood; `fbs fmt` keeps scenarios in one tidy layout.",
+    after_help = "Exit status: 0 all well, 1 a file would be reformatted, 2 an invalid scenario\n\
+        or command line (nothing was run), 3 an internal error (a bug in fbs).\n\
         The language is described in grammar/LANGUAGE.md."
 )]
 struct Cli {
@@ -102,7 +102,11 @@ where
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { Exit::Invalid } else { Exit::Ok };
+            return if e.use_stderr() {
+                Exit::Invalid
+            } else {
+                Exit::Ok
+            };
         }
     };
     match cli.command {
@@ -126,7 +130,11 @@ pub fn install_panic_hook() {
 /// How diagnostics are drawn on stderr: colour on a terminal unless `NO_COLOR` is set.
 pub fn style() -> Style {
     let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
-    if std::io::stderr().is_terminal() && !no_color { Style::Colour } else { Style::Plain }
+    if std::io::stderr().is_terminal() && !no_color {
+        Style::Colour
+    } else {
+        Style::Plain
+    }
 }
 
 /// Prints a failed file's diagnostics to stderr.
@@ -156,7 +164,11 @@ fn check(args: &CheckArgs) -> Exit {
 fn fmt(args: &FmtArgs) -> Exit {
     let mut exit = Exit::Ok;
     for path in &args.files {
-        let result = if path.as_os_str() == "-" { fmt_stdin(args.check) } else { fmt_file(path, args.check) };
+        let result = if path.as_os_str() == "-" {
+            fmt_stdin(args.check)
+        } else {
+            fmt_file(path, args.check)
+        };
         exit = exit.max(result);
     }
     exit
@@ -164,7 +176,10 @@ fn fmt(args: &FmtArgs) -> Exit {
 
 fn fmt_stdin(check: bool) -> Exit {
     let mut bytes = Vec::new();
-    let text = match std::io::stdin().read_to_end(&mut bytes).map(|_| String::from_utf8(bytes)) {
+    let text = match std::io::stdin()
+        .read_to_end(&mut bytes)
+        .map(|_| String::from_utf8(bytes))
+    {
         Ok(Ok(text)) => text,
         _ => {
             eprintln!("error: standard input is not UTF-8 text");
@@ -227,13 +242,19 @@ fn format(sources: Sources) -> Result<(String, String), Failure> {
     let text = sources.scenario().text.clone();
     match syntax::fmt::format_source(&text) {
         Ok(formatted) => Ok((text, formatted)),
-        Err(diagnostics) => Err(Failure { sources, diagnostics }),
+        Err(diagnostics) => Err(Failure {
+            sources,
+            diagnostics,
+        }),
     }
 }
 
 /// Writes through a temporary file in the same folder, so a failure never leaves half a file.
 fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let folder = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(folder)?;
     tmp.write_all(text.as_bytes())?;
     if let Ok(meta) = std::fs::metadata(path) {

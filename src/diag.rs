@@ -390,15 +390,35 @@ impl SourceCode for Shown<'_> {
     }
 }
 
-/// "did you mean `S21`?" for the known name closest to `given`, if any is close enough.
+/// "did you mean `S21`?": the known name closest to `given`, if any is close enough. Closest
+/// is fewest edits (ignoring case); among equals, the nearest number for numbered names
+/// (`S23` suggests `S22`, not `S20`), then the first declared.
 pub fn suggest<'a>(given: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = given.to_lowercase();
+    let allowed = (lower.chars().count() / 3).max(1);
     known
         .into_iter()
-        .map(|k| (strsim::jaro_winkler(&lower, &k.to_lowercase()), k))
-        .filter(|(score, _)| *score >= 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .enumerate()
+        .filter_map(|(i, k)| {
+            let other = k.to_lowercase();
+            let edits = strsim::levenshtein(&lower, &other);
+            let close = edits <= allowed || strsim::jaro_winkler(&lower, &other) >= 0.85;
+            close.then(|| ((edits, number_gap(&lower, &other), i), k))
+        })
+        .min_by_key(|(key, _)| *key)
         .map(|(_, k)| k)
+}
+
+/// How far apart the numbers of two names with the same prefix are (`S23`, `S22` → 1).
+fn number_gap(a: &str, b: &str) -> u64 {
+    let split = |s: &str| {
+        let at = s.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+        (s[..at].to_owned(), s[at..].parse::<u64>().ok())
+    };
+    match (split(a), split(b)) {
+        ((pa, Some(na)), (pb, Some(nb))) if pa == pb => na.abs_diff(nb),
+        _ => u64::MAX,
+    }
 }
 
 /// A hint for an unknown name: "did you mean `X`? known: a, b, c" (long lists are shortened).
@@ -448,7 +468,16 @@ mod tests {
 
     #[test]
     fn suggestions_pick_the_closest_known_name() {
-        assert_eq!(suggest("S23", ["S21", "S22", "V1"]), Some("S22"));
+        assert_eq!(
+            suggest("S23", ["S20", "S21", "S22", "S24", "V1"]),
+            Some("S22")
+        );
+        assert_eq!(suggest("S3", ["S0", "S1", "S2"]), Some("S2"));
+        assert_eq!(suggest("torsion", ["bending", "coupled", "factors"]), None);
+        assert_eq!(
+            suggest("setrra", ["en1990", "setra", "hivoss"]),
+            Some("setra")
+        );
         assert_eq!(suggest("hz", ["Hz", "kg"]), Some("Hz"));
         assert_eq!(suggest("zzzz", ["S21"]), None);
         assert_eq!(

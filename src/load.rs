@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::diag::{self, Code, Diagnostic, Problem, Style};
+use crate::diag::{self, Diagnostic, Problem, Style};
 use crate::model::{self, Checked, Scenario};
 use crate::source::{ImportError, SourceId, Sources, Span, read_text};
 use crate::syntax::{self, ast};
@@ -45,17 +45,21 @@ pub fn read(path: &Path) -> Result<Sources, Failure> {
         sources: Sources::in_memory(shown.clone(), String::new()),
         diagnostics: vec![problem.at(SourceId::SCENARIO, Span::at(0))],
     };
-    let text = read_text(path).map_err(|e| fail(unreadable(&shown, e)))?;
-    Sources::on_disk(path, text).map_err(|e| {
-        fail(unreadable(&shown, ImportError::Unreadable(e.to_string())))
-    })
+    let text = read_text(path).map_err(|e| fail(e.problem(&shown, false)))?;
+    Sources::on_disk(path, text)
+        .map_err(|e| fail(ImportError::Unreadable(e.to_string()).problem(&shown, false)))
 }
 
 /// Parses and checks the scenario held in `sources`.
 pub fn check(mut sources: Sources) -> Result<Loaded, Failure> {
     let file = match syntax::parse(&sources.scenario().text) {
         Ok(file) => file,
-        Err(diagnostics) => return Err(Failure { sources, diagnostics }),
+        Err(diagnostics) => {
+            return Err(Failure {
+                sources,
+                diagnostics,
+            });
+        }
     };
     match model::check(&file, &mut sources) {
         Ok(scenario) => Ok(Loaded {
@@ -63,30 +67,9 @@ pub fn check(mut sources: Sources) -> Result<Loaded, Failure> {
             file,
             scenario,
         }),
-        Err(diagnostics) => Err(Failure { sources, diagnostics }),
-    }
-}
-
-fn unreadable(shown: &str, e: ImportError) -> Problem {
-    match e {
-        ImportError::NotText => Problem::new(
-            Code::NotText,
-            format!("`{shown}` is not a text file"),
-            "this file is not UTF-8 text",
-            "a scenario is a UTF-8 text file, usually named `*.fbs`",
-        ),
-        ImportError::TooLarge(bytes) => Problem::new(
-            Code::Unreadable,
-            format!("`{shown}` is too large ({bytes} bytes)"),
-            "this file",
-            "scenarios are small text files; check that this is the right file",
-        ),
-        ImportError::Unreadable(reason) => Problem::new(
-            Code::Unreadable,
-            format!("cannot read `{shown}`: {reason}"),
-            "this file",
-            "check the path; it is relative to the current folder",
-        ),
-        ImportError::Escapes | ImportError::NoFolder => unreachable!("only imports escape"),
+        Err(diagnostics) => Err(Failure {
+            sources,
+            diagnostics,
+        }),
     }
 }

@@ -6,6 +6,8 @@
 
 use std::path::{Component, Path, PathBuf};
 
+use crate::diag::{Code, Problem};
+
 /// Largest file `fbs` reads, in bytes: scenarios and their CSV tables are far smaller, and a
 /// larger file is almost certainly the wrong file.
 pub const MAX_FILE_SIZE: u64 = 64 * 1024 * 1024;
@@ -102,6 +104,57 @@ pub enum ImportError {
     TooLarge(u64),
 }
 
+impl ImportError {
+    /// The problem worded for the user: `shown` is the path as written, `imported` whether the
+    /// scenario names the file (a CSV import) or the user did (the scenario itself).
+    pub fn problem(self, shown: &str, imported: bool) -> Problem {
+        let check_path = if imported {
+            "the path is relative to the scenario's folder; check its spelling"
+        } else {
+            "check the path; it is relative to the current folder"
+        };
+        match self {
+            ImportError::Escapes => Problem::new(
+                Code::PathEscapes,
+                format!("`{shown}` is outside the scenario's folder"),
+                "imports are relative to the scenario and stay inside its folder",
+                "move the file next to the scenario (e.g. into a `data/` folder beside it) and write the path relative to the scenario",
+            ),
+            ImportError::NoFolder => Problem::new(
+                Code::Unreadable,
+                format!("cannot import `{shown}` from a scenario that is not a file"),
+                "this scenario was not read from a file",
+                "save the scenario to a file and check that file, or write the table inline",
+            ),
+            ImportError::Unreadable(reason) => Problem::new(
+                Code::Unreadable,
+                format!("cannot read `{shown}`: {reason}"),
+                "this file",
+                check_path,
+            ),
+            ImportError::NotText => Problem::new(
+                Code::NotText,
+                format!("`{shown}` is not a text file"),
+                "this file is not UTF-8 text",
+                if imported {
+                    "import a CSV file saved as UTF-8 text"
+                } else {
+                    "a scenario is a UTF-8 text file, usually named `*.fbs`"
+                },
+            ),
+            ImportError::TooLarge(bytes) => Problem::new(
+                Code::Unreadable,
+                format!("`{shown}` is too large ({bytes} bytes)"),
+                "this file",
+                format!(
+                    "fbs reads files up to {} MiB; check that this is the right file",
+                    MAX_FILE_SIZE >> 20
+                ),
+            ),
+        }
+    }
+}
+
 impl Sources {
     /// A scenario held in memory: imports are refused.
     pub fn in_memory(name: impl Into<String>, text: impl Into<String>) -> Self {
@@ -148,11 +201,19 @@ impl Sources {
     pub fn import(&mut self, written: &str) -> Result<SourceId, ImportError> {
         let folder = self.folder.as_ref().ok_or(ImportError::NoFolder)?;
         let relative = Path::new(written);
-        let plain = relative
-            .components()
-            .all(|c| matches!(c, Component::Normal(_) | Component::CurDir | Component::ParentDir));
-        if !plain || written.is_empty() {
-            return Err(ImportError::Escapes);
+        // Lexically first (a missing file outside the folder is still outside), then on the
+        // canonical path (a symbolic link may point outside).
+        let mut depth: usize = 0;
+        for c in relative.components() {
+            match c {
+                Component::Normal(_) => depth += 1,
+                Component::CurDir => {}
+                Component::ParentDir if depth > 0 => depth -= 1,
+                _ => return Err(ImportError::Escapes),
+            }
+        }
+        if written.is_empty() {
+            return Err(ImportError::Unreadable("the path is empty".into()));
         }
         let full = folder.canonical.join(relative);
         let canonical =
@@ -160,7 +221,11 @@ impl Sources {
         if !canonical.starts_with(&folder.canonical) {
             return Err(ImportError::Escapes);
         }
-        if let Some(i) = self.paths.iter().position(|p| p.as_ref() == Some(&canonical)) {
+        if let Some(i) = self
+            .paths
+            .iter()
+            .position(|p| p.as_ref() == Some(&canonical))
+        {
             return Ok(SourceId(i as u32));
         }
         let name = display(&folder.shown.join(relative));
@@ -246,6 +311,7 @@ mod tests {
         assert_eq!(sources.get(id).text, "x");
         assert_eq!(sources.import("./a.csv"), Ok(id), "read once");
         assert_eq!(sources.import("../outside.csv"), Err(ImportError::Escapes));
+        assert_eq!(sources.import("../missing.csv"), Err(ImportError::Escapes));
         assert_eq!(sources.import("/etc/passwd"), Err(ImportError::Escapes));
         assert!(matches!(
             sources.import("missing.csv"),

@@ -43,11 +43,19 @@ fn num(x: f64, decimals: usize) -> String {
 
 fn signed(x: f64, decimals: usize) -> String {
     let s = num(x, decimals);
-    if s.starts_with('−') || s.chars().all(|c| c == '0' || c == '.') { s } else { format!("+{s}") }
+    if s.starts_with('−') || s.chars().all(|c| c == '0' || c == '.') {
+        s
+    } else {
+        format!("+{s}")
+    }
 }
 
 fn mass(kg: f64) -> String {
-    if kg >= 1000.0 { format!("{} t", num(kg / 1000.0, 1)) } else { format!("{} kg", num(kg, 0)) }
+    if kg >= 1000.0 {
+        format!("{} t", num(kg / 1000.0, 1))
+    } else {
+        format!("{} kg", num(kg, 0))
+    }
 }
 
 fn plural(n: usize, one: &str, many: &str) -> String {
@@ -74,14 +82,22 @@ fn deck(s: &Scenario) -> String {
 }
 
 fn modes(s: &Scenario) -> Vec<String> {
-    let width = s.modes.iter().map(|m| m.name.chars().count()).max().unwrap_or(0);
+    let width = s
+        .modes
+        .iter()
+        .map(|m| m.name.chars().count())
+        .max()
+        .unwrap_or(0);
     s.modes
         .iter()
         .map(|m| {
             let bending = m.modal_mass(&s.deck);
             let coupled = m.coupled_modal_mass(&s.deck);
             let torsion = if bending > 0.0 {
-                format!("torsion {} %", num(100.0 * m.rotational_modal_mass(&s.deck) / bending, 1))
+                format!(
+                    "torsion {} %",
+                    num(100.0 * m.rotational_modal_mass(&s.deck) / bending, 1)
+                )
             } else {
                 "torsion only".to_owned()
             };
@@ -105,7 +121,9 @@ fn path(p: &Path) -> String {
         DeckLine::Centreline => "centreline",
     };
     match p {
-        Path::Along { line: l, inset } if *inset > 0.0 => format!("along {} inset {} m", line(*l), num(*inset, 2)),
+        Path::Along { line: l, inset } if *inset > 0.0 => {
+            format!("along {} inset {} m", line(*l), num(*inset, 2))
+        }
         Path::Along { line: l, .. } => format!("along {}", line(*l)),
         Path::Offset(o) => format!("offset {} m", signed(*o, 2)),
         Path::Sweep(o) => format!(
@@ -140,12 +158,24 @@ fn loads(s: &Scenario) -> String {
     }
     let mut parts = Vec::new();
     if walkers > 0 {
-        parts.push(format!("{} ({})", plural(walkers, "walker", "walkers"), paths.join("; ")));
+        parts.push(format!(
+            "{} ({})",
+            plural(walkers, "walker", "walkers"),
+            paths.join("; ")
+        ));
     }
     if !crowds.is_empty() {
-        parts.push(format!("{} ({})", plural(crowds.len(), "crowd", "crowds"), crowds.join("; ")));
+        parts.push(format!(
+            "{} ({})",
+            plural(crowds.len(), "crowd", "crowds"),
+            crowds.join("; ")
+        ));
     }
-    if parts.is_empty() { "no load cases".to_owned() } else { parts.join(", ") }
+    if parts.is_empty() {
+        "no load cases".to_owned()
+    } else {
+        parts.join(", ")
+    }
 }
 
 fn analysis(s: &Scenario) -> String {
@@ -158,9 +188,19 @@ fn analysis(s: &Scenario) -> String {
             let points: Vec<String> = r
                 .points
                 .iter()
-                .map(|p| if p.e == 0.0 { p.name.clone() } else { format!("{} {} m", p.name, signed(p.e, 2)) })
+                .map(|p| {
+                    if p.e == 0.0 {
+                        p.name.clone()
+                    } else {
+                        format!("{} {} m", p.name, signed(p.e, 2))
+                    }
+                })
                 .collect();
-            format!("{} ({})", s.deck.sections[r.section].name, points.join(", "))
+            format!(
+                "{} ({})",
+                s.deck.sections[r.section].name,
+                points.join(", ")
+            )
         })
         .collect();
     format!(
@@ -173,7 +213,12 @@ fn analysis(s: &Scenario) -> String {
 
 /// The rules a selection runs, per set in registry order: `en1990 (2), setra (3)`.
 fn rule_counts(r: &RuleSelection) -> String {
-    let ignored: Vec<&str> = r.ignore.iter().flat_map(|i| registry::select(i)).map(|x| x.code).collect();
+    let ignored: Vec<&str> = r
+        .ignore
+        .iter()
+        .flat_map(|i| registry::select(i))
+        .map(|x| x.code)
+        .collect();
     let mut chosen: Vec<&str> = r
         .select
         .iter()
@@ -186,15 +231,26 @@ fn rule_counts(r: &RuleSelection) -> String {
     let parts: Vec<String> = registry::SETS
         .iter()
         .filter_map(|set| {
-            let n = chosen.iter().filter(|c| registry::rule(c).is_some_and(|x| x.set == set.name)).count();
+            let n = chosen
+                .iter()
+                .filter(|c| registry::rule(c).is_some_and(|x| x.set == set.name))
+                .count();
             (n > 0).then(|| format!("{} ({n})", set.name))
         })
         .collect();
-    if parts.is_empty() { "no rules".to_owned() } else { format!("rules {}", parts.join(", ")) }
+    if parts.is_empty() {
+        "no rules".to_owned()
+    } else {
+        format!("rules {}", parts.join(", "))
+    }
 }
 
 fn checks(s: &Scenario) -> String {
-    format!("{}, {}", plural(s.checks.len(), "check", "checks"), rule_counts(&s.rules))
+    format!(
+        "{}, {}",
+        plural(s.checks.len(), "check", "checks"),
+        rule_counts(&s.rules)
+    )
 }
 
 /// What the scenario left to defaults worth saying: the response section and unseeded crowds.
@@ -206,17 +262,35 @@ fn defaults(loaded: &Loaded) -> Vec<String> {
     for item in &loaded.file.items {
         match &item.kind {
             ItemKind::Analysis(body) => {
-                has_response |= body.stmts.iter().any(|x| matches!(x.kind, AnalysisStmt::Response { .. }));
-                has_method |= body.stmts.iter().any(|x| matches!(x.kind, AnalysisStmt::Method(_)));
+                has_response |= body
+                    .stmts
+                    .iter()
+                    .any(|x| matches!(x.kind, AnalysisStmt::Response { .. }));
+                has_method |= body
+                    .stmts
+                    .iter()
+                    .any(|x| matches!(x.kind, AnalysisStmt::Method(_)));
             }
-            ItemKind::Crowd { name, body } if !body.stmts.iter().any(|x| matches!(x.kind, CrowdStmt::Seed(_))) => {
-                notes.push(format!("crowd `{}` has no `seed`: using seed {}", name.text, crate::model::DEFAULT_SEED));
+            ItemKind::Crowd { name, body }
+                if !body
+                    .stmts
+                    .iter()
+                    .any(|x| matches!(x.kind, CrowdStmt::Seed(_))) =>
+            {
+                notes.push(format!(
+                    "crowd `{}` has no `seed`: using seed {}",
+                    name.text,
+                    crate::model::DEFAULT_SEED
+                ));
             }
             _ => {}
         }
     }
     if !has_method {
-        notes.insert(0, "no `method`: running bending, coupled and factors".to_owned());
+        notes.insert(
+            0,
+            "no `method`: running bending, coupled and factors".to_owned(),
+        );
     }
     if !has_response {
         let r = &s.analysis.responses[0];

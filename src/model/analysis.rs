@@ -4,7 +4,9 @@
 use crate::diag::{Code, Problem, did_you_mean};
 use crate::model::loads::section;
 use crate::model::units::{Dim, Slot};
-use crate::model::{Analysis, Ctx, DEFAULT_TIME_STEP, Deck, Method, Mode, Once, Point, Response, duplicate};
+use crate::model::{
+    Analysis, Ctx, DEFAULT_TIME_STEP, Deck, Method, Mode, Once, Point, Response, duplicate,
+};
 use crate::source::{SourceId, Span};
 use crate::syntax::ast::{AnalysisStmt, Block, Name, PointRef};
 
@@ -12,7 +14,12 @@ use crate::syntax::ast::{AnalysisStmt, Block, Name, PointRef};
 /// 50 ms the footfall force (contact ≈ 0.7 s, five harmonics) is not resolved.
 const TIME_STEP: (f64, f64) = (1e-4, 0.05);
 
-pub fn check(cx: &mut Ctx, body: Option<&Block<AnalysisStmt>>, deck: Option<&Deck>, modes: Option<&[Mode]>) -> Option<Analysis> {
+pub fn check(
+    cx: &mut Ctx,
+    body: Option<&Block<AnalysisStmt>>,
+    deck: Option<&Deck>,
+    modes: Option<&[Mode]>,
+) -> Option<Analysis> {
     let mut method = Once::new("method");
     let mut time_step = Once::new("time step");
     let mut responses = Vec::new();
@@ -29,19 +36,12 @@ pub fn check(cx: &mut Ctx, body: Option<&Block<AnalysisStmt>>, deck: Option<&Dec
     };
     let time_step = match time_step.get() {
         None => Some(DEFAULT_TIME_STEP),
-        Some(q) => cx.si(q, Slot::new("time step", Dim::Time)).and_then(|dt| {
-            let r = if (TIME_STEP.0..=TIME_STEP.1).contains(&dt) {
-                Ok(dt)
-            } else {
-                Err(Problem::new(
+        Some(q) => cx.si_where(q, Slot::new("time step", Dim::Time), |dt| (TIME_STEP.0..=TIME_STEP.1).contains(&dt), || Problem::new(
                     Code::OutOfRange,
                     "the time step must be between 0.1 ms and 50 ms",
                     "outside 0.1 … 50 ms",
                     "the default `time step 5 ms` resolves peaks within 0.2 %; leave it out unless you study convergence",
-                ))
-            };
-            cx.ok(r, q.span)
-        }),
+                )),
     };
     let deck = deck?;
     let responses = if responses.is_empty() {
@@ -56,7 +56,12 @@ pub fn check(cx: &mut Ctx, body: Option<&Block<AnalysisStmt>>, deck: Option<&Dec
                 continue;
             };
             if let Some((_, first)) = seen.iter().find(|(i, _)| *i == s) {
-                cx.errors.push(duplicate("response section", name, *first, SourceId::SCENARIO));
+                cx.errors.push(duplicate(
+                    "response section",
+                    name,
+                    *first,
+                    SourceId::SCENARIO,
+                ));
                 ok = false;
                 continue;
             }
@@ -88,7 +93,8 @@ fn methods(cx: &mut Ctx, names: &[Name]) -> Option<Vec<Method>> {
             continue;
         };
         if let Some((_, first)) = out.iter().find(|(x, _)| *x == m) {
-            cx.errors.push(duplicate("method", n, *first, SourceId::SCENARIO));
+            cx.errors
+                .push(duplicate("method", n, *first, SourceId::SCENARIO));
             ok = false;
             continue;
         }
@@ -127,9 +133,18 @@ fn default_response(deck: &Deck, modes: &[Mode]) -> Vec<Response> {
 fn edge_points(deck: &Deck, section: usize) -> Vec<Point> {
     let s = &deck.sections[section];
     vec![
-        Point { name: "A".into(), e: s.a },
-        Point { name: "G".into(), e: 0.0 },
-        Point { name: "C".into(), e: s.c },
+        Point {
+            name: "A".into(),
+            e: s.a,
+        },
+        Point {
+            name: "G".into(),
+            e: 0.0,
+        },
+        Point {
+            name: "C".into(),
+            e: s.c,
+        },
     ]
 }
 
@@ -151,7 +166,9 @@ fn response(cx: &mut Ctx, deck: &Deck, s: usize, points: &[PointRef]) -> Option<
                 other => match deck.offset_names.iter().position(|o| o == other) {
                     Some(k) => Some(sec.offsets[k]),
                     None => {
-                        let known = ["A", "G", "C"].into_iter().chain(deck.offset_names.iter().map(String::as_str));
+                        let known = ["A", "G", "C"]
+                            .into_iter()
+                            .chain(deck.offset_names.iter().map(String::as_str));
                         let hint = did_you_mean(other, "points", known);
                         cx.error(
                             Problem::new(
@@ -167,31 +184,29 @@ fn response(cx: &mut Ctx, deck: &Deck, s: usize, points: &[PointRef]) -> Option<
                 },
             },
             PointRef::Explicit { name, offset, .. } => {
-                if ["A", "G", "C"].contains(&name.text.as_str()) || deck.offset_names.contains(&name.text) {
+                if ["A", "G", "C"].contains(&name.text.as_str())
+                    || deck.offset_names.contains(&name.text)
+                {
                     cx.error(
                         Problem::new(
                             Code::DuplicateName,
                             format!("`{}` is already a point of the section", name.text),
                             "a point of this name exists",
-                            format!("write `{}` alone, or give this point another name", name.text),
+                            format!(
+                                "write `{}` alone, or give this point another name",
+                                name.text
+                            ),
                         ),
                         name.span,
                     );
                     None
                 } else {
-                    cx.si(offset, Slot::new("point", Dim::Length)).and_then(|e| {
-                        let r = if (sec.a..=sec.c).contains(&e) {
-                            Ok(e)
-                        } else {
-                            Err(Problem::new(
+                    cx.si_where(offset, Slot::new("point", Dim::Length), |e| (sec.a..=sec.c).contains(&e), || Problem::new(
                                 Code::OutOfRange,
                                 format!("point `{}` is off the deck at section `{}`", name.text, sec.name),
                                 format!("outside A … C = {} … {} m", sec.a, sec.c),
                                 "a point's offset is measured from G, positive towards C, and lies between A and C",
                             ))
-                        };
-                        cx.ok(r, offset.span)
-                    })
                 }
             }
         };
@@ -200,11 +215,15 @@ fn response(cx: &mut Ctx, deck: &Deck, s: usize, points: &[PointRef]) -> Option<
             continue;
         };
         if let Some(k) = out.iter().position(|q| q.name == name.text) {
-            cx.errors.push(duplicate("point", name, spans[k], SourceId::SCENARIO));
+            cx.errors
+                .push(duplicate("point", name, spans[k], SourceId::SCENARIO));
             ok = false;
             continue;
         }
-        out.push(Point { name: name.text.clone(), e });
+        out.push(Point {
+            name: name.text.clone(),
+            e,
+        });
         spans.push(p.span());
     }
     ok.then_some(out)

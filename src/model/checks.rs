@@ -25,12 +25,20 @@ pub fn check(
     for (c, span) in checks {
         let name = match &c.name {
             Some(n) => n.text.clone(),
-            None => cx.text()[c.body.range()].split_whitespace().collect::<Vec<_>>().join(" "),
+            None => cx.text()[c.body.range()]
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" "),
         };
         let name_span = c.name.as_ref().map_or(c.body, |n| n.span);
         if let Some(first) = names.get(&name) {
-            let shown = ast::Name { text: name.clone(), quoted: true, span: name_span };
-            cx.errors.push(duplicate("check", &shown, *first, SourceId::SCENARIO));
+            let shown = ast::Name {
+                text: name.clone(),
+                quoted: true,
+                span: name_span,
+            };
+            cx.errors
+                .push(duplicate("check", &shown, *first, SourceId::SCENARIO));
             ok = false;
         } else {
             names.insert(name.clone(), name_span);
@@ -57,19 +65,12 @@ fn one(
         Metric::PeakVelocity => Dim::Speed,
         Metric::PeakDisplacement => Dim::Length,
     };
-    let limit = cx.si(&c.limit, Slot::new("limit", dim)).and_then(|l| {
-        let r = if l > 0.0 {
-            Ok(l)
-        } else {
-            Err(Problem::new(
+    let limit = cx.si_where(&c.limit, Slot::new("limit", dim), |l| l > 0.0, || Problem::new(
                 Code::OutOfRange,
                 "the limit must be positive",
                 "zero or negative",
                 "peaks and RMS values are never negative; give the limit of the design code, e.g. `< 0.7 m/s^2`",
-            ))
-        };
-        cx.ok(r, c.limit.span)
-    });
+            ));
     let case_ids = cases.and_then(|all| case_indices(cx, c, span, all));
     let method = analysis.and_then(|a| method(cx, c, a));
     let responses = match (analysis, deck) {
@@ -78,7 +79,10 @@ fn one(
     };
     let stat = match (&c.stat, &case_ids, cases) {
         (Some(s), Some(ids), Some(all)) => {
-            if ids.iter().all(|&i| matches!(all[i], LoadCase::Pedestrian(_))) {
+            if ids
+                .iter()
+                .all(|&i| matches!(all[i], LoadCase::Pedestrian(_)))
+            {
                 cx.error(
                     Problem::new(
                         Code::StatWithoutCrowd,
@@ -132,7 +136,8 @@ fn case_indices(cx: &mut Ctx, c: &ast::Check, span: Span, all: &[LoadCase]) -> O
         match all.iter().position(|l| l.name() == n.text) {
             Some(i) if out.contains(&i) => {
                 let k = out.iter().position(|&x| x == i).unwrap();
-                cx.errors.push(duplicate("load case", n, spans[k], SourceId::SCENARIO));
+                cx.errors
+                    .push(duplicate("load case", n, spans[k], SourceId::SCENARIO));
                 ok = false;
             }
             Some(i) => {
@@ -172,15 +177,24 @@ fn method(cx: &mut Ctx, c: &ast::Check, a: &Analysis) -> Option<Method> {
         return Some(m);
     }
     let help = if c.method.is_some() {
-        format!("add `{}` to the analysis methods; methods run are {run}", m.keyword())
+        format!(
+            "add `{}` to the analysis methods; methods run are {run}",
+            m.keyword()
+        )
     } else {
-        format!("a check without `by` looks at `coupled`: add `by` with one of {run}, or add `coupled` to the analysis methods")
+        format!(
+            "a check without `by` looks at `coupled`: add `by` with one of {run}, or add `coupled` to the analysis methods"
+        )
     };
     cx.error(
         Problem::new(
             Code::MethodNotRun,
             format!("method `{}` is not in `analysis`", m.keyword()),
-            if c.method.is_some() { "this method is not run" } else { "this check looks at `coupled`, which is not run" },
+            if c.method.is_some() {
+                "this method is not run"
+            } else {
+                "this check looks at `coupled`, which is not run"
+            },
             help,
         ),
         span,
@@ -191,7 +205,11 @@ fn method(cx: &mut Ctx, c: &ast::Check, a: &Analysis) -> Option<Method> {
 fn responses(cx: &mut Ctx, c: &ast::Check, a: &Analysis, deck: &Deck) -> Option<Vec<usize>> {
     let point = &c.point.text;
     let has = |r: &crate::model::Response| r.points.iter().any(|p| &p.name == point);
-    let sections = name_list(a.responses.iter().map(|r| deck.sections[r.section].name.as_str()));
+    let sections = name_list(
+        a.responses
+            .iter()
+            .map(|r| deck.sections[r.section].name.as_str()),
+    );
     match &c.section {
         Some(name) => {
             let s = section(cx, deck, name)?;
@@ -216,18 +234,35 @@ fn responses(cx: &mut Ctx, c: &ast::Check, a: &Analysis, deck: &Deck) -> Option<
                     Code::PointNotResponse,
                     format!("point `{point}` is not a response point at `{}`", name.text),
                     "not among this section's response points",
-                    format!("{}; points at `{}` are {points}", did_you_mean(point, "points", a.responses[k].points.iter().map(|p| p.name.as_str())).split(';').next().unwrap_or(""), name.text),
+                    format!(
+                        "{}; points at `{}` are {points}",
+                        did_you_mean(
+                            point,
+                            "points",
+                            a.responses[k].points.iter().map(|p| p.name.as_str())
+                        )
+                        .split(';')
+                        .next()
+                        .unwrap_or(""),
+                        name.text
+                    ),
                 ),
                 c.point.span,
             );
             None
         }
         None => {
-            let found: Vec<usize> = (0..a.responses.len()).filter(|&k| has(&a.responses[k])).collect();
+            let found: Vec<usize> = (0..a.responses.len())
+                .filter(|&k| has(&a.responses[k]))
+                .collect();
             if !found.is_empty() {
                 return Some(found);
             }
-            let mut all: Vec<&str> = a.responses.iter().flat_map(|r| r.points.iter().map(|p| p.name.as_str())).collect();
+            let mut all: Vec<&str> = a
+                .responses
+                .iter()
+                .flat_map(|r| r.points.iter().map(|p| p.name.as_str()))
+                .collect();
             all.sort_unstable();
             all.dedup();
             cx.error(

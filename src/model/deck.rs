@@ -51,36 +51,56 @@ pub fn check(cx: &mut Ctx, body: &Block<DeckStmt>) -> Option<Deck> {
     }
     let Some(t) = sections.get() else {
         cx.error(
-            missing("sections", "the deck", "sections (station m, mass kg, inertia kg*m^2, A m, C m) { … }"),
+            missing(
+                "sections",
+                "the deck",
+                "sections (station m, mass kg, inertia kg*m^2, A m, C m) { … }",
+            ),
             body.open.to(body.close),
         );
         return None;
     };
+    let errors_before = cx.errors.len();
     let table = table::resolve(cx, t)?;
     let roles = roles(cx, &table)?;
-    sections_of(cx, &table, &roles)
+    let deck = sections_of(cx, &table, &roles)?;
+    // A row left out for its length still makes the deck unusable for what follows.
+    (cx.errors.len() == errors_before).then_some(deck)
 }
 
 /// The role and SI factor of every column, or `None` after reporting what is wrong.
 fn roles(cx: &mut Ctx, table: &Table) -> Option<Vec<(Role, f64)>> {
     let mut out = Vec::new();
     let mut ok = true;
-    for c in &table.columns {
+    for c in table.columns.iter() {
         let known = Role::of(&c.name.text);
         let (role, dim) = known.unwrap_or((Role::Offset, Dim::Length));
         let slot = Slot::new(column_keyword(&c.name.text), dim);
         let Some(unit) = &c.unit else {
             let help = if known.is_some() {
-                format!("write the unit after the column name, e.g. `{} {}`", c.name.text, dim.si())
+                format!(
+                    "write the unit after the column name, e.g. `{} {}`",
+                    c.name.text,
+                    dim.si()
+                )
             } else {
                 COLUMNS_HELP.to_owned()
             };
             table.error(
                 cx,
                 Problem::new(
-                    if known.is_some() { Code::BareNumber } else { Code::UnknownColumn },
                     if known.is_some() {
-                        format!("missing unit for column `{}`: expected {} ({})", c.name.text, dim.noun(), dim.si())
+                        Code::BareNumber
+                    } else {
+                        Code::UnknownColumn
+                    },
+                    if known.is_some() {
+                        format!(
+                            "missing unit for column `{}`: expected {} ({})",
+                            c.name.text,
+                            dim.noun(),
+                            dim.si()
+                        )
                     } else {
                         format!("unknown deck column `{}`", c.name.text)
                     },
@@ -157,8 +177,16 @@ fn roles(cx: &mut Ctx, table: &Table) -> Option<Vec<(Role, f64)>> {
     };
     let all = [
         require(Role::Station, None, "station"),
-        require(Role::Mass, Some(Role::MassPerLength), "mass` or `mass_per_length"),
-        require(Role::Inertia, Some(Role::RadiusOfGyration), "inertia` or `radius_of_gyration"),
+        require(
+            Role::Mass,
+            Some(Role::MassPerLength),
+            "mass` or `mass_per_length",
+        ),
+        require(
+            Role::Inertia,
+            Some(Role::RadiusOfGyration),
+            "inertia` or `radius_of_gyration",
+        ),
         require(Role::A, None, "A"),
         require(Role::C, None, "C"),
     ];
@@ -182,14 +210,17 @@ fn column_keyword(name: &str) -> &'static str {
 
 fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Deck> {
     let col = |r: Role| roles.iter().position(|(x, _)| *x == r);
-    let offset_cols: Vec<usize> = (0..roles.len()).filter(|&i| roles[i].0 == Role::Offset).collect();
+    let offset_cols: Vec<usize> = (0..roles.len())
+        .filter(|&i| roles[i].0 == Role::Offset)
+        .collect();
     let errors_before = cx.errors.len();
     let mut sections: Vec<Section> = Vec::with_capacity(table.rows.len());
-    let mut spans: Vec<&table::Row> = Vec::with_capacity(table.rows.len());
+    let mut spans: Vec<&ast::Row> = Vec::with_capacity(table.rows.len());
     let mut names = std::collections::HashMap::with_capacity(table.rows.len());
-    for row in &table.rows {
+    for row in table.rows.iter() {
         if let Some(first) = names.insert(row.name.text.as_str(), row.name.span) {
-            cx.errors.push(duplicate("section", &row.name, first, table.source));
+            cx.errors
+                .push(duplicate("section", &row.name, first, table.source));
             names.insert(row.name.text.as_str(), first);
         }
         let mut value = |r: Role| col(r).map(|i| cell_si(cx, table, &row.cells[i], roles[i].1));
@@ -210,22 +241,48 @@ fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Dec
                     Code::OutOfRange,
                     format!("{what} of section `{}` must be positive", row.name.text),
                     format!("{what} ≤ 0"),
-                    format!("every section has a positive {what}; check the sign and the column order"),
+                    format!(
+                        "every section has a positive {what}; check the sign and the column order"
+                    ),
                 );
                 table.error(cx, p, cell(r));
             }
         };
         let (mass_role, inertia_role) = (
-            if col(Role::Mass).is_some() { Role::Mass } else { Role::MassPerLength },
-            if col(Role::Inertia).is_some() { Role::Inertia } else { Role::RadiusOfGyration },
+            if col(Role::Mass).is_some() {
+                Role::Mass
+            } else {
+                Role::MassPerLength
+            },
+            if col(Role::Inertia).is_some() {
+                Role::Inertia
+            } else {
+                Role::RadiusOfGyration
+            },
         );
         positive(cx, mass, mass_role, "mass");
-        positive(cx, inertia, inertia_role, if inertia_role == Role::Inertia { "inertia" } else { "radius of gyration" });
+        positive(
+            cx,
+            inertia,
+            inertia_role,
+            if inertia_role == Role::Inertia {
+                "inertia"
+            } else {
+                "radius of gyration"
+            },
+        );
         if a >= 0.0 || c <= 0.0 {
-            let (r, what) = if a >= 0.0 { (Role::A, "A") } else { (Role::C, "C") };
+            let (r, what) = if a >= 0.0 {
+                (Role::A, "A")
+            } else {
+                (Role::C, "C")
+            };
             let p = Problem::new(
                 Code::EdgeOrder,
-                format!("edge offsets of section `{}` must satisfy A < 0 < C", row.name.text),
+                format!(
+                    "edge offsets of section `{}` must satisfy A < 0 < C",
+                    row.name.text
+                ),
                 format!("{what} is on the wrong side of G"),
                 "A (inner edge) and C (outer edge) are measured from the centre of mass G, positive towards C: A is negative, C positive",
             );
@@ -235,7 +292,11 @@ fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Dec
             if (w - (c - a)).abs() > 0.01 * w.abs() {
                 let p = Problem::new(
                     Code::Conflict,
-                    format!("width of section `{}` disagrees with C − A = {:.4} m", row.name.text, c - a),
+                    format!(
+                        "width of section `{}` disagrees with C − A = {:.4} m",
+                        row.name.text,
+                        c - a
+                    ),
                     format!("width {w} m"),
                     "the width is derived as C − A; correct it or leave the `width` column out",
                 );
@@ -250,10 +311,10 @@ fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Dec
                     format!("{station} m after {} m", prev.station),
                     "stations increase strictly from one section to the next; sort the rows by station",
                 );
-                cx.errors.push(
-                    p.at(table.source, cell(Role::Station))
-                        .note(prev_row.cells[col(Role::Station).unwrap()].span, "previous section"),
-                );
+                cx.errors.push(p.at(table.source, cell(Role::Station)).note(
+                    prev_row.cells[col(Role::Station).unwrap()].span,
+                    "previous section",
+                ));
             }
         }
         sections.push(Section {
@@ -270,7 +331,11 @@ fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Dec
     if sections.len() < 2 && cx.errors.len() == errors_before {
         let p = Problem::new(
             Code::TooFewSections,
-            format!("the deck has {} section{}", sections.len(), if sections.len() == 1 { "" } else { "s" }),
+            format!(
+                "the deck has {} section{}",
+                sections.len(),
+                if sections.len() == 1 { "" } else { "s" }
+            ),
             "at least two sections are needed",
             "give one row per cross-section, from the first support to the last",
         );
@@ -290,8 +355,14 @@ fn sections_of(cx: &mut Ctx, table: &Table, roles: &[(Role, f64)]) -> Option<Dec
             s.inertia = s.mass * s.inertia * s.inertia;
         }
     }
-    let offset_names = offset_cols.iter().map(|&i| table.columns[i].name.text.clone()).collect();
-    Some(Deck { sections, offset_names })
+    let offset_names = offset_cols
+        .iter()
+        .map(|&i| table.columns[i].name.text.clone())
+        .collect();
+    Some(Deck {
+        sections,
+        offset_names,
+    })
 }
 
 /// A cell in SI units, or NaN with the problem recorded.
@@ -310,8 +381,16 @@ fn tributary_lengths(sections: &[Section]) -> Vec<f64> {
     let n = sections.len();
     (0..n)
         .map(|i| {
-            let before = if i > 0 { sections[i].station - sections[i - 1].station } else { 0.0 };
-            let after = if i + 1 < n { sections[i + 1].station - sections[i].station } else { 0.0 };
+            let before = if i > 0 {
+                sections[i].station - sections[i - 1].station
+            } else {
+                0.0
+            };
+            let after = if i + 1 < n {
+                sections[i + 1].station - sections[i].station
+            } else {
+                0.0
+            };
             0.5 * (before + after)
         })
         .collect()

@@ -54,18 +54,22 @@ pub fn check(cx: &mut Ctx, items: &[&Item], deck: Option<&Deck>) -> Option<Vec<L
 
 fn register<'a>(cx: &mut Ctx, names: &mut HashMap<&'a str, Span>, name: &'a Name) {
     if let Some(first) = names.insert(&name.text, name.span) {
-        cx.errors.push(duplicate("load case", name, first, SourceId::SCENARIO));
+        cx.errors
+            .push(duplicate("load case", name, first, SourceId::SCENARIO));
         names.insert(&name.text, first);
     }
 }
 
 fn positive(cx: &mut Ctx, q: &Quantity, slot: Slot, hint: &str) -> Option<f64> {
-    let v = cx.si(q, slot)?;
-    let r = if v > 0.0 { Ok(v) } else { Err(not_positive(slot.keyword, hint)) };
-    cx.ok(r, q.span)
+    cx.si_where(q, slot, |v| v > 0.0, || not_positive(slot.keyword, hint))
 }
 
-fn pedestrian(cx: &mut Ctx, name: &Name, body: &ast::Block<PedestrianStmt>, deck: Option<&Deck>) -> Option<Pedestrian> {
+fn pedestrian(
+    cx: &mut Ctx,
+    name: &Name,
+    body: &ast::Block<PedestrianStmt>,
+    deck: Option<&Deck>,
+) -> Option<Pedestrian> {
     let mut mass = Once::new("mass");
     let mut weight = Once::new("weight");
     let mut speed = Once::new("speed");
@@ -100,47 +104,56 @@ fn pedestrian(cx: &mut Ctx, name: &Name, body: &ast::Block<PedestrianStmt>, deck
             );
             None
         }
-        (Some(m), None) => positive(cx, m, Slot::new("mass", Dim::Mass), "the walker's body mass, e.g. `mass 75 kg`").map(|m| m * GRAVITY),
-        (None, Some(w)) => positive(cx, w, Slot::new("weight", Dim::Force), "the walker's weight, e.g. `weight 736 N`"),
+        (Some(m), None) => positive(
+            cx,
+            m,
+            Slot::new("mass", Dim::Mass),
+            "the walker's body mass, e.g. `mass 75 kg`",
+        )
+        .map(|m| m * GRAVITY),
+        (None, Some(w)) => positive(
+            cx,
+            w,
+            Slot::new("weight", Dim::Force),
+            "the walker's weight, e.g. `weight 736 N`",
+        ),
         (None, None) => {
             cx.error(missing("mass", &what, "mass 75 kg"), block);
             None
         }
     };
-    let speed = match speed.get() {
-        Some(q) => positive(cx, q, Slot::new("speed", Dim::Speed), "a walking speed, e.g. `speed 1.34 m/s`"),
-        None => {
-            cx.error(missing("speed", &what, "speed 1.34 m/s"), block);
-            None
-        }
-    };
+    let speed = speed
+        .required(cx, &what, "speed 1.34 m/s", block)
+        .and_then(|q| {
+            positive(
+                cx,
+                q,
+                Slot::new("speed", Dim::Speed),
+                "a walking speed, e.g. `speed 1.34 m/s`",
+            )
+        });
     let pacing = match pacing.get() {
-        Some(q) => positive(cx, q, Slot::new("pacing", Dim::Frequency), "a pacing frequency, e.g. `pacing 1.9 Hz`").map(Pacing::Given),
+        Some(q) => positive(
+            cx,
+            q,
+            Slot::new("pacing", Dim::Frequency),
+            "a pacing frequency, e.g. `pacing 1.9 Hz`",
+        )
+        .map(Pacing::Given),
         None => Some(Pacing::FromSpeed),
     };
-    let path = match path.get() {
-        Some(p) => deck.and_then(|d| path_of(cx, p, d)),
-        None => {
-            cx.error(missing("path", &what, "path along C"), block);
-            None
-        }
-    };
+    let path = path
+        .required(cx, &what, "path along C", block)
+        .and_then(|p| deck.and_then(|d| path_of(cx, p, d)));
+    let widest_step = deck.map_or(f64::INFINITY, narrowest);
     let step_width = match step_width.get() {
         None => Some(0.0),
-        Some(q) => cx.si(q, Slot::new("step width", Dim::Length)).and_then(|w| {
-            let narrowest = deck.map_or(f64::INFINITY, narrowest);
-            let r = if (0.0..narrowest).contains(&w) {
-                Ok(w)
-            } else {
-                Err(Problem::new(
+        Some(q) => cx.si_where(q, Slot::new("step width", Dim::Length), |w| (0.0..widest_step).contains(&w), || Problem::new(
                     Code::OutOfRange,
                     "step width must be at least 0 m and less than the deck width",
-                    format!("outside 0 … {narrowest:.3} m"),
+                    format!("outside 0 … {widest_step:.3} m"),
                     "the step width is the lateral distance between left and right footfalls, typically `step width 0.2 m`",
-                ))
-            };
-            cx.ok(r, q.span)
-        }),
+                )),
     };
     let (start, end) = match (route.get(), deck) {
         (Some(PedestrianStmt::Route { from, to }), Some(d)) => {
@@ -179,7 +192,10 @@ fn pedestrian(cx: &mut Ctx, name: &Name, body: &ast::Block<PedestrianStmt>, deck
 
 /// The narrowest deck width C − A, m.
 fn narrowest(deck: &Deck) -> f64 {
-    deck.sections.iter().map(|s| s.c - s.a).fold(f64::INFINITY, f64::min)
+    deck.sections
+        .iter()
+        .map(|s| s.c - s.a)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The index of a named section, or `None` with "did you mean".
@@ -215,7 +231,9 @@ fn path_of(cx: &mut Ctx, path: &ast::Path, deck: &Deck) -> Option<Path> {
                             Code::UnknownKeyword,
                             format!("unknown deck line `{other}`"),
                             "not a line along the deck",
-                            format!("{help}; for another lateral position write `path offset 0.8 m`"),
+                            format!(
+                                "{help}; for another lateral position write `path offset 0.8 m`"
+                            ),
                         ),
                         line.span,
                     );
@@ -223,7 +241,10 @@ fn path_of(cx: &mut Ctx, path: &ast::Path, deck: &Deck) -> Option<Path> {
                 }
             };
             let Some(q) = inset else {
-                return Some(Path::Along { line: l, inset: 0.0 });
+                return Some(Path::Along {
+                    line: l,
+                    inset: 0.0,
+                });
             };
             if matches!(l, DeckLine::G | DeckLine::Centreline) {
                 cx.error(
@@ -253,8 +274,16 @@ fn path_of(cx: &mut Ctx, path: &ast::Path, deck: &Deck) -> Option<Path> {
         }
         ast::Path::Offset(v) => {
             let mut offsets = values(cx, v, Slot::new("offset", Dim::Length))?;
-            let lo = deck.sections.iter().map(|s| s.a).fold(f64::INFINITY, f64::min);
-            let hi = deck.sections.iter().map(|s| s.c).fold(f64::NEG_INFINITY, f64::max);
+            let lo = deck
+                .sections
+                .iter()
+                .map(|s| s.a)
+                .fold(f64::INFINITY, f64::min);
+            let hi = deck
+                .sections
+                .iter()
+                .map(|s| s.c)
+                .fold(f64::NEG_INFINITY, f64::max);
             if let Some(bad) = offsets.iter().find(|o| !(lo..=hi).contains(*o)) {
                 cx.error(
                     Problem::new(
@@ -269,7 +298,11 @@ fn path_of(cx: &mut Ctx, path: &ast::Path, deck: &Deck) -> Option<Path> {
             }
             offsets.sort_by(f64::total_cmp);
             offsets.dedup();
-            Some(if offsets.len() == 1 { Path::Offset(offsets[0]) } else { Path::Sweep(offsets) })
+            Some(if offsets.len() == 1 {
+                Path::Offset(offsets[0])
+            } else {
+                Path::Sweep(offsets)
+            })
         }
     }
 }
@@ -287,7 +320,11 @@ pub fn values(cx: &mut Ctx, v: &Values, slot: Slot) -> Option<Vec<f64>> {
     let text = cx.sources.scenario().text.clone();
     let convert = |cx: &mut Ctx, q: &Quantity, last: &Quantity| {
         let r = units::si(q, slot, last.unit.as_ref(), &text);
-        let span = if q.unit.is_some() || last.unit.is_some() { q.span } else { q.number.span };
+        let span = if q.unit.is_some() || last.unit.is_some() {
+            q.span
+        } else {
+            q.number.span
+        };
         cx.ok(r, span)
     };
     match v {
@@ -323,7 +360,10 @@ fn too_many(n: usize) -> Problem {
 pub fn expand(start: f64, end: f64, step: f64) -> Result<Vec<f64>, Problem> {
     let bad = |message: &str, help: &str| Problem::new(Code::BadRange, message, "this range", help);
     if step <= 0.0 {
-        return Err(bad("the step of a range must be positive", "write e.g. `0.2 to 1.5 step 0.1 ped/m^2`"));
+        return Err(bad(
+            "the step of a range must be positive",
+            "write e.g. `0.2 to 1.5 step 0.1 ped/m^2`",
+        ));
     }
     if end <= start {
         return Err(bad(
@@ -369,8 +409,9 @@ fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crow
     }
     let block = name.span.to(body.close);
     let what = format!("crowd `{}`", name.text);
-    let densities = match density.get() {
-        Some(v) => values(cx, v, Slot::new("density", Dim::Density)).and_then(|d| {
+    let densities = density
+        .required(cx, &what, "density 0.2 to 1.5 step 0.1 ped/m^2", block)
+        .and_then(|v| values(cx, v, Slot::new("density", Dim::Density)).and_then(|d| {
             let bad = d.iter().find(|x| !(**x > 0.0 && **x < JAM_DENSITY));
             let r = match bad {
                 None => Ok(d),
@@ -382,40 +423,25 @@ fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crow
                 )),
             };
             cx.ok(r, values_span(v))
-        }),
-        None => {
-            cx.error(missing("density", &what, "density 0.2 to 1.5 step 0.1 ped/m^2"), block);
-            None
-        }
-    };
-    let runs = match runs.get() {
-        Some(n) => whole(cx, n, "runs", 1, MAX_RUNS).map(|r| r as u32),
-        None => {
-            cx.error(missing("runs", &what, "runs 150"), block);
-            None
-        }
-    };
-    let speed = match speed.get() {
-        Some(d) => distribution(cx, d, "normal", Slot::new("speed", Dim::Speed)).map(|(mean, sd)| Normal { mean, sd }),
-        None => {
-            cx.error(missing("speed", &what, "speed normal(1.34 m/s, 0.26 m/s)"), block);
-            None
-        }
-    };
-    let mass = match mass.get() {
-        Some(d) => distribution(cx, d, "lognormal", Slot::new("mass", Dim::Mass)).map(|(mean, sd)| LogNormal { mean, sd }),
-        None => {
-            cx.error(missing("mass", &what, "mass lognormal(73.85 kg, 15.68 kg)"), block);
-            None
-        }
-    };
-    let duration = match duration.get() {
-        Some(q) => bounded(cx, q, Slot::new("duration", Dim::Time), false, MAX_DURATION),
-        None => {
-            cx.error(missing("duration", &what, "duration 120 s"), block);
-            None
-        }
-    };
+        }));
+    let runs = runs
+        .required(cx, &what, "runs 150", block)
+        .and_then(|n| whole(cx, n, "runs", 1, MAX_RUNS).map(|r| r as u32));
+    let speed = speed
+        .required(cx, &what, "speed normal(1.34 m/s, 0.26 m/s)", block)
+        .and_then(|d| {
+            distribution(cx, d, "normal", Slot::new("speed", Dim::Speed))
+                .map(|(mean, sd)| Normal { mean, sd })
+        });
+    let mass = mass
+        .required(cx, &what, "mass lognormal(73.85 kg, 15.68 kg)", block)
+        .and_then(|d| {
+            distribution(cx, d, "lognormal", Slot::new("mass", Dim::Mass))
+                .map(|(mean, sd)| LogNormal { mean, sd })
+        });
+    let duration = duration
+        .required(cx, &what, "duration 120 s", block)
+        .and_then(|q| bounded(cx, q, Slot::new("duration", Dim::Time), false, MAX_DURATION));
     let warmup = match warmup.get() {
         Some(q) => bounded(cx, q, Slot::new("warmup", Dim::Time), true, MAX_WARMUP),
         None => Some(DEFAULT_WARMUP),
@@ -426,19 +452,12 @@ fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crow
     };
     let direction = match direction.get() {
         None | Some(CrowdStmt::Forward) => Some(Direction::Forward),
-        Some(CrowdStmt::Both(q)) => cx.si(q, Slot::new("both", Dim::Percent)).and_then(|f| {
-            let r = if f > 0.0 && f < 1.0 {
-                Ok(Direction::Both { reverse_fraction: f })
-            } else {
-                Err(Problem::new(
+        Some(CrowdStmt::Both(q)) => cx.si_where(q, Slot::new("both", Dim::Percent), |f| f > 0.0 && f < 1.0, || Problem::new(
                     Code::OutOfRange,
                     "the share walking backwards must be between 0 % and 100 %",
                     "outside 0 … 100 %",
                     "write the share of pedestrians walking towards decreasing stations, e.g. `direction both 50 %`",
-                ))
-            };
-            cx.ok(r, q.span)
-        }),
+                )).map(|f| Direction::Both { reverse_fraction: f }),
         Some(_) => unreachable!("only directions are stored here"),
     };
     Some(Crowd {
@@ -456,33 +475,45 @@ fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crow
 
 /// A time in `(0, max]`, or `[0, max]` when zero is allowed.
 fn bounded(cx: &mut Ctx, q: &Quantity, slot: Slot, zero: bool, max: f64) -> Option<f64> {
-    let v = cx.si(q, slot)?;
-    let ok = (v > 0.0 || zero && v == 0.0) && v <= max;
-    let r = if ok {
-        Ok(v)
-    } else {
-        Err(Problem::new(
+    let valid = |v: f64| (v > 0.0 || zero && v == 0.0) && v <= max;
+    cx.si_where(q, slot, valid, || {
+        Problem::new(
             Code::OutOfRange,
-            format!("{} must be {} and at most {max} s", slot.keyword, if zero { "at least 0 s" } else { "positive" }),
+            format!(
+                "{} must be {} and at most {max} s",
+                slot.keyword,
+                if zero { "at least 0 s" } else { "positive" }
+            ),
             "outside the allowed range",
-            format!("give the {} in seconds, e.g. `{} {} s`", slot.keyword, slot.keyword, if zero { 20 } else { 120 }),
-        ))
-    };
-    cx.ok(r, q.span)
+            format!(
+                "give the {} in seconds, e.g. `{} {} s`",
+                slot.keyword,
+                slot.keyword,
+                if zero { 20 } else { 120 }
+            ),
+        )
+    })
 }
 
 /// A whole number in `min..=max` written without a fraction or exponent.
 fn whole(cx: &mut Ctx, n: &ast::Number, what: &str, min: u64, max: u64) -> Option<u64> {
     let text = &cx.text()[n.span.range()];
     let digits = text.strip_prefix('+').unwrap_or(text);
-    let parsed = if digits.bytes().all(|b| b.is_ascii_digit()) { digits.parse::<u64>().ok() } else { None };
+    let parsed = if digits.bytes().all(|b| b.is_ascii_digit()) {
+        digits.parse::<u64>().ok()
+    } else {
+        None
+    };
     let r = match parsed {
         Some(v) if (min..=max).contains(&v) => Ok(v),
         _ => Err(Problem::new(
             Code::NotInteger,
             format!("`{what}` must be a whole number from {min} to {max}"),
             "not a whole number in range",
-            format!("write e.g. `{what} {}`", if what == "seed" { 2025 } else { 150 }),
+            format!(
+                "write e.g. `{what} {}`",
+                if what == "seed" { 2025 } else { 150 }
+            ),
         )),
     };
     cx.ok(r, n.span)
@@ -503,7 +534,12 @@ fn distribution(cx: &mut Ctx, d: &Distribution, kind: &str, slot: Slot) -> Optio
         return None;
     }
     let mean = positive(cx, &d.mean, slot, "a positive mean");
-    let sd = positive(cx, &d.sd, Slot::new("standard deviation", slot.dim), "a positive standard deviation");
+    let sd = positive(
+        cx,
+        &d.sd,
+        Slot::new("standard deviation", slot.dim),
+        "a positive standard deviation",
+    );
     Some((mean?, sd?))
 }
 
@@ -519,7 +555,10 @@ mod tests {
         assert!((d[5] - 0.7).abs() < 1e-12);
         let o = expand(-1.81, 2.19, 0.25).unwrap();
         assert_eq!((o.len(), o[16]), (17, 2.19));
-        assert_eq!(expand(0.0, 1.0, 0.3).unwrap(), vec![0.0, 0.3, 0.6, 0.8999999999999999]);
+        assert_eq!(
+            expand(0.0, 1.0, 0.3).unwrap(),
+            vec![0.0, 0.3, 0.6, 0.8999999999999999]
+        );
     }
 
     #[test]

@@ -39,7 +39,10 @@ pub const DEFAULT_SEED: u64 = 0;
 /// Imported CSV files are read through `sources` (relative to the scenario, inside its
 /// folder) and stay there, so diagnostics can point into them. All errors of the file are
 /// returned together.
-pub fn check(file: &ast::File, sources: &mut Sources) -> Result<Checked<Scenario>, Vec<Diagnostic>> {
+pub fn check(
+    file: &ast::File,
+    sources: &mut Sources,
+) -> Result<Checked<Scenario>, Vec<Diagnostic>> {
     let mut cx = Ctx {
         sources,
         errors: Vec::new(),
@@ -77,13 +80,28 @@ impl Ctx<'_> {
         result.map_err(|p| self.error(p, span)).ok()
     }
 
+    /// A quantity in SI units that must also pass `valid`, or `None` with the problem
+    /// (the unit's, or `invalid`'s) recorded at it.
+    pub fn si_where(
+        &mut self,
+        q: &ast::Quantity,
+        slot: units::Slot,
+        valid: impl FnOnce(f64) -> bool,
+        invalid: impl FnOnce() -> Problem,
+    ) -> Option<f64> {
+        let v = self.si(q, slot)?;
+        if valid(v) {
+            return Some(v);
+        }
+        self.error(invalid(), q.span);
+        None
+    }
+
     /// A quantity in SI units for its slot, or `None` with the problem recorded.
     pub fn si(&mut self, q: &ast::Quantity, slot: units::Slot) -> Option<f64> {
         let result = units::si(q, slot, None, self.text());
         let span = match &result {
-            Err(p) if p.code == Code::UnknownUnit => {
-                q.unit.as_ref().map_or(q.span, |u| u.span)
-            }
+            Err(p) if p.code == Code::UnknownUnit => q.unit.as_ref().map_or(q.span, |u| u.span),
             Err(p) if p.code == Code::BareNumber || p.code == Code::NotFinite => q.number.span,
             _ => q.span,
         };
@@ -114,6 +132,21 @@ impl<'a, T> Once<'a, T> {
 
     pub fn get(&self) -> Option<&'a T> {
         self.first.map(|(v, _)| v)
+    }
+
+    /// The statement's value, or `None` after reporting it missing from `block` (the block
+    /// `in_what`, e.g. "mode `V1`"), with `example` as the hint.
+    pub fn required(
+        &self,
+        cx: &mut Ctx,
+        in_what: &str,
+        example: &str,
+        block: Span,
+    ) -> Option<&'a T> {
+        if self.first.is_none() {
+            cx.error(missing(self.keyword, in_what, example), block);
+        }
+        self.get()
     }
 
     pub fn span(&self) -> Option<Span> {
@@ -170,15 +203,18 @@ fn scenario(cx: &mut Ctx, file: &ast::File) -> Option<Scenario> {
             ItemKind::Mode { name, body } => modes.push((name, body)),
             ItemKind::Pedestrian { .. } | ItemKind::Crowd { .. } => cases.push(item),
             ItemKind::Analysis(body) => analysis.set(cx, body, item.span),
-            ItemKind::Check(c) => checks.push((c, item.span)),
+            ItemKind::Check(c) => checks.push((c.as_ref(), item.span)),
             ItemKind::Rules(r) => rules.set(cx, r, item.span),
         }
     }
-    let end = Span::at(cx.text().len());
+    let end = Span::at(cx.text().trim_end().len());
     let title = match footbridge.get() {
         Some(name) => Some(name.text.clone()),
         None => {
-            cx.error(missing_item("footbridge", "footbridge \"Footbridge over the river\""), end);
+            cx.error(
+                missing_item("footbridge", "footbridge \"Footbridge over the river\""),
+                end,
+            );
             None
         }
     };
@@ -190,12 +226,21 @@ fn scenario(cx: &mut Ctx, file: &ast::File) -> Option<Scenario> {
         }
     };
     if modes.is_empty() {
-        cx.error(missing_item("mode", "mode V1 { frequency … Hz  damping … %  shape … }"), end);
+        cx.error(
+            missing_item("mode", "mode V1 { frequency … Hz  damping … %  shape … }"),
+            end,
+        );
     }
     let modes = modes::check(cx, &modes, deck.as_ref());
     let cases = loads::check(cx, &cases, deck.as_ref());
     let analysis = analysis::check(cx, analysis.get(), deck.as_ref(), modes.as_deref());
-    let checks = checks::check(cx, &checks, cases.as_deref(), analysis.as_ref(), deck.as_ref());
+    let checks = checks::check(
+        cx,
+        &checks,
+        cases.as_deref(),
+        analysis.as_ref(),
+        deck.as_ref(),
+    );
     let rules = match rules.get() {
         Some(r) => rules::check(cx, r),
         None => Some(RuleSelection::default()),

@@ -6,20 +6,29 @@ use std::collections::HashMap;
 use crate::diag::{Code, Problem, did_you_mean};
 use crate::model::table::{self, Table};
 use crate::model::units::{Dim, Slot, finite, unit_for};
-use crate::model::{Ctx, Deck, Mode, Once, duplicate, missing};
+use crate::model::{Ctx, Deck, Mode, Once, duplicate};
 use crate::source::Span;
 use crate::syntax::ast::{Block, ModeStmt, Name, Table as AstTable};
 
 /// Damping ratios at or above this are not structural damping of a footbridge.
 const MAX_DAMPING: f64 = 0.2;
 
-pub fn check(cx: &mut Ctx, modes: &[(&Name, &Block<ModeStmt>)], deck: Option<&Deck>) -> Option<Vec<Mode>> {
+pub fn check(
+    cx: &mut Ctx,
+    modes: &[(&Name, &Block<ModeStmt>)],
+    deck: Option<&Deck>,
+) -> Option<Vec<Mode>> {
     let mut out = Vec::with_capacity(modes.len());
     let mut names: HashMap<&str, Span> = HashMap::new();
     let mut ok = true;
     for (name, body) in modes {
         if let Some(first) = names.insert(&name.text, name.span) {
-            cx.errors.push(duplicate("mode", name, first, crate::source::SourceId::SCENARIO));
+            cx.errors.push(duplicate(
+                "mode",
+                name,
+                first,
+                crate::source::SourceId::SCENARIO,
+            ));
             names.insert(&name.text, first);
         }
         match mode(cx, name, body, deck) {
@@ -43,42 +52,36 @@ fn mode(cx: &mut Ctx, name: &Name, body: &Block<ModeStmt>, deck: Option<&Deck>) 
     }
     let block = name.span.to(body.close);
     let in_mode = format!("mode `{}`", name.text);
-    let f = match frequency.get() {
-        Some(q) => cx.si(q, Slot::new("frequency", Dim::Frequency)).and_then(|f| {
-            let r = if f > 0.0 { Ok(f) } else { Err(not_positive("frequency", "a natural frequency in Hz")) };
-            cx.ok(r, q.span)
-        }),
-        None => {
-            cx.error(missing("frequency", &in_mode, "frequency 2.1 Hz"), block);
-            None
-        }
-    };
-    let xi = match damping.get() {
-        Some(q) => cx.si(q, Slot::new("damping", Dim::Percent)).and_then(|xi| {
-            let r = if xi > 0.0 && xi < MAX_DAMPING {
-                Ok(xi)
-            } else {
-                Err(Problem::new(
-                    Code::OutOfRange,
-                    "damping must be between 0 % and 20 %",
-                    "outside 0 … 20 %",
-                    "footbridge damping ratios are a few percent at most, e.g. `damping 0.5 %`",
-                ))
-            };
-            cx.ok(r, q.span)
-        }),
-        None => {
-            cx.error(missing("damping", &in_mode, "damping 0.5 %"), block);
-            None
-        }
-    };
-    let shape = match shape.get() {
-        Some(t) => deck.and_then(|d| shape_of(cx, t, d)),
-        None => {
-            cx.error(missing("shape", &in_mode, "shape (phi_w, phi_theta 1/m) { … }"), block);
-            None
-        }
-    };
+    let f = frequency
+        .required(cx, &in_mode, "frequency 2.1 Hz", block)
+        .and_then(|q| {
+            cx.si_where(
+                q,
+                Slot::new("frequency", Dim::Frequency),
+                |f| f > 0.0,
+                || not_positive("frequency", "a natural frequency in Hz"),
+            )
+        });
+    let xi = damping
+        .required(cx, &in_mode, "damping 0.5 %", block)
+        .and_then(|q| {
+            cx.si_where(
+                q,
+                Slot::new("damping", Dim::Percent),
+                |xi| xi > 0.0 && xi < MAX_DAMPING,
+                || {
+                    Problem::new(
+                        Code::OutOfRange,
+                        "damping must be between 0 % and 20 %",
+                        "outside 0 … 20 %",
+                        "footbridge damping ratios are a few percent at most, e.g. `damping 0.5 %`",
+                    )
+                },
+            )
+        });
+    let shape = shape
+        .required(cx, &in_mode, "shape (phi_w, phi_theta 1/m) { … }", block)
+        .and_then(|t| deck.and_then(|d| shape_of(cx, t, d)));
     let (phi_w, phi_theta) = shape?;
     if phi_w.iter().chain(&phi_theta).all(|v| *v == 0.0) {
         let span = shape_span(body);
@@ -127,10 +130,12 @@ enum Form {
     Edges,
 }
 
-const SHAPE_HELP: &str = "a shape table has the columns `(phi_w, phi_theta 1/m)` or `(phi_A, phi_C)`";
+const SHAPE_HELP: &str =
+    "a shape table has the columns `(phi_w, phi_theta 1/m)` or `(phi_A, phi_C)`";
 
 /// φ_w and φ_θ at every deck section, in deck order.
 fn shape_of(cx: &mut Ctx, t: &AstTable, deck: &Deck) -> Option<(Vec<f64>, Vec<f64>)> {
+    let errors_before = cx.errors.len();
     let table = table::resolve(cx, t)?;
     let (form, theta_si) = columns(cx, &table)?;
     let (first, second) = match form {
@@ -146,8 +151,7 @@ fn shape_of(cx: &mut Ctx, t: &AstTable, deck: &Deck) -> Option<(Vec<f64>, Vec<f6
     let n = deck.sections.len();
     let mut values: Vec<Option<(f64, f64)>> = vec![None; n];
     let mut first_seen: Vec<Option<Span>> = vec![None; n];
-    let errors_before = cx.errors.len();
-    for row in &table.rows {
+    for row in table.rows.iter() {
         let Some(&i) = index.get(row.name.text.as_str()) else {
             let known = deck.sections.iter().map(|s| s.name.as_str());
             table.error(
@@ -163,7 +167,8 @@ fn shape_of(cx: &mut Ctx, t: &AstTable, deck: &Deck) -> Option<(Vec<f64>, Vec<f6
             continue;
         };
         if let Some(span) = first_seen[i] {
-            cx.errors.push(duplicate("shape row", &row.name, span, table.source));
+            cx.errors
+                .push(duplicate("shape row", &row.name, span, table.source));
             continue;
         }
         first_seen[i] = Some(row.name.span);
@@ -204,7 +209,10 @@ fn shape_of(cx: &mut Ctx, t: &AstTable, deck: &Deck) -> Option<(Vec<f64>, Vec<f6
     if cx.errors.len() > errors_before {
         return None;
     }
-    let values: Vec<(f64, f64)> = values.into_iter().map(|v| v.unwrap_or((f64::NAN, f64::NAN))).collect();
+    let values: Vec<(f64, f64)> = values
+        .into_iter()
+        .map(|v| v.unwrap_or((f64::NAN, f64::NAN)))
+        .collect();
     Some(match form {
         Form::Centre => values.into_iter().unzip(),
         Form::Edges => deck
@@ -234,7 +242,7 @@ fn columns(cx: &mut Ctx, table: &Table) -> Option<(Form, f64)> {
     };
     let mut ok = true;
     let mut theta_si = 1.0;
-    for c in &table.columns {
+    for c in table.columns.iter() {
         if !wanted.contains(&c.name.text.as_str()) {
             let all = ["phi_w", "phi_theta", "phi_A", "phi_C"];
             let hint = did_you_mean(&c.name.text, "shape columns", all);
@@ -252,13 +260,15 @@ fn columns(cx: &mut Ctx, table: &Table) -> Option<(Form, f64)> {
             continue;
         }
         match (c.name.text.as_str(), &c.unit) {
-            ("phi_theta", Some(u)) => match unit_for(u, Slot::new("phi_theta", Dim::PerLength), None) {
-                Ok(unit) => theta_si = unit.to_si,
-                Err(p) => {
-                    table.error(cx, p, u.span);
-                    ok = false;
+            ("phi_theta", Some(u)) => {
+                match unit_for(u, Slot::new("phi_theta", Dim::PerLength), None) {
+                    Ok(unit) => theta_si = unit.to_si,
+                    Err(p) => {
+                        table.error(cx, p, u.span);
+                        ok = false;
+                    }
                 }
-            },
+            }
             ("phi_theta", None) => {
                 table.error(
                     cx,

@@ -35,7 +35,11 @@ fn selector(cx: &mut Ctx, n: &Name, seen: &mut Vec<(String, Span)>) -> bool {
         let help = if unverified {
             "this rule is unverified and is selected only by its full code".to_owned()
         } else {
-            did_you_mean(&n.text, "rule sets and codes", registry::selectors().collect::<Vec<_>>())
+            did_you_mean(
+                &n.text,
+                "rule sets and codes",
+                registry::selectors().collect::<Vec<_>>(),
+            )
         };
         cx.error(
             Problem::new(
@@ -49,7 +53,8 @@ fn selector(cx: &mut Ctx, n: &Name, seen: &mut Vec<(String, Span)>) -> bool {
         return false;
     }
     if let Some((_, first)) = seen.iter().find(|(s, _)| *s == n.text) {
-        cx.errors.push(duplicate("rule selector", n, *first, SourceId::SCENARIO));
+        cx.errors
+            .push(duplicate("rule selector", n, *first, SourceId::SCENARIO));
         return false;
     }
     seen.push((n.text.clone(), n.span));
@@ -57,14 +62,21 @@ fn selector(cx: &mut Ctx, n: &Name, seen: &mut Vec<(String, Span)>) -> bool {
 }
 
 /// `setra { class II  comfort mean }`: keys and values in the registry's canonical spelling.
-fn options(cx: &mut Ctx, set_name: &Name, block: &ast::Block<ast::RuleOption>) -> Option<Vec<(String, String)>> {
+fn options(
+    cx: &mut Ctx,
+    set_name: &Name,
+    block: &ast::Block<ast::RuleOption>,
+) -> Option<Vec<(String, String)>> {
     let Some(set) = registry::set(&set_name.text) else {
         cx.error(
             Problem::new(
                 Code::NotAllowedHere,
                 format!("options belong to a rule set, not to `{}`", set_name.text),
                 "not a rule set",
-                format!("write the options after a set name, e.g. `setra {{ class II }}`; sets are {}", name_list(registry::SETS.iter().map(|s| s.name))),
+                format!(
+                    "write the options after a set name, e.g. `setra {{ class II }}`; sets are {}",
+                    name_list(registry::SETS.iter().map(|s| s.name))
+                ),
             ),
             block.open.to(block.close),
         );
@@ -79,7 +91,11 @@ fn options(cx: &mut Ctx, set_name: &Name, block: &ast::Block<ast::RuleOption>) -
             let help = if set.options.is_empty() {
                 format!("`{}` takes no options", set.name)
             } else {
-                did_you_mean(&o.key.text, "its options", set.options.iter().map(|s| s.key))
+                did_you_mean(
+                    &o.key.text,
+                    "its options",
+                    set.options.iter().map(|s| s.key),
+                )
             };
             cx.error(
                 Problem::new(
@@ -93,13 +109,24 @@ fn options(cx: &mut Ctx, set_name: &Name, block: &ast::Block<ast::RuleOption>) -
             ok = false;
             continue;
         };
-        let Some(value) = spec.values.iter().find(|v| v.eq_ignore_ascii_case(&o.value.text)) else {
+        let Some(value) = spec
+            .values
+            .iter()
+            .find(|v| v.eq_ignore_ascii_case(&o.value.text))
+        else {
             cx.error(
                 Problem::new(
                     Code::UnknownOption,
-                    format!("`{}` is not a value of `{}` for rule set `{}`", o.value.text, spec.key, set.name),
+                    format!(
+                        "`{}` is not a value of `{}` for rule set `{}`",
+                        o.value.text, spec.key, set.name
+                    ),
                     "not an accepted value",
-                    format!("`{}` is one of {}", spec.key, name_list(spec.values.iter().copied())),
+                    format!(
+                        "`{}` is one of {}",
+                        spec.key,
+                        name_list(spec.values.iter().copied())
+                    ),
                 ),
                 o.value.span,
             );

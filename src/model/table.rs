@@ -1,28 +1,25 @@
 //! Tables, inline or from CSV, in one shape: named columns with their units, and rows of a
 //! section name and numeric cells, each cell with its span in its own source.
 
+use std::borrow::Cow;
+
 use crate::diag::{Code, Diagnostic, Problem};
 use crate::model::Ctx;
-use crate::source::{ImportError, SourceId, Span};
+use crate::source::{SourceId, Span};
 use crate::syntax::ast;
 
-/// A table whose rows all have one cell per column.
+/// A table whose rows all have one cell per column: borrowed from the syntax tree when
+/// inline, owned when read from a CSV file.
 #[derive(Debug, Clone)]
-pub struct Table {
+pub struct Table<'a> {
     pub source: SourceId,
     /// The header: `( … )` inline, the header line of a CSV file.
     pub header: Span,
-    pub columns: Vec<ast::Column>,
-    pub rows: Vec<Row>,
+    pub columns: Cow<'a, [ast::Column]>,
+    pub rows: Cow<'a, [ast::Row]>,
 }
 
-#[derive(Debug, Clone)]
-pub struct Row {
-    pub name: ast::Name,
-    pub cells: Vec<ast::Number>,
-}
-
-impl Table {
+impl Table<'_> {
     /// The problem at a place in this table's source.
     pub fn error(&self, cx: &mut Ctx, problem: Problem, span: Span) {
         cx.errors.push(problem.at(self.source, span));
@@ -34,27 +31,21 @@ impl Table {
     }
 }
 
-/// Reads an inline table or imports a CSV one. Rows with the wrong number of cells are
-/// reported and left out.
-pub fn resolve(cx: &mut Ctx, table: &ast::Table) -> Option<Table> {
+/// Reads an inline table or imports a CSV one; `None` after reporting duplicate columns or
+/// rows with the wrong number of cells.
+pub fn resolve<'a>(cx: &mut Ctx, table: &'a ast::Table) -> Option<Table<'a>> {
     let table = match table {
         ast::Table::Inline(t) => Table {
             source: SourceId::SCENARIO,
             header: t.header,
-            columns: t.columns.clone(),
-            rows: t
-                .rows
-                .iter()
-                .map(|r| Row {
-                    name: r.name.clone(),
-                    cells: r.cells.clone(),
-                })
-                .collect(),
+            columns: Cow::Borrowed(&t.columns),
+            rows: Cow::Borrowed(&t.rows),
         },
         ast::Table::Import(path) => import(cx, path)?,
     };
+    let errors_before = cx.errors.len();
     let mut seen: Vec<(&str, Span)> = Vec::new();
-    for c in &table.columns {
+    for c in table.columns.iter() {
         match seen.iter().find(|(n, _)| *n == c.name.text) {
             Some((_, first)) => cx.errors.push(crate::model::duplicate(
                 "column",
@@ -66,10 +57,8 @@ pub fn resolve(cx: &mut Ctx, table: &ast::Table) -> Option<Table> {
         }
     }
     let want = table.columns.len();
-    let mut rows = Vec::with_capacity(table.rows.len());
-    for row in &table.rows {
+    for row in table.rows.iter() {
         if row.cells.len() == want {
-            rows.push(row.clone());
             continue;
         }
         let unit_hint = crate::model::units::lookup(&row.name.text).is_some();
@@ -107,14 +96,14 @@ pub fn resolve(cx: &mut Ctx, table: &ast::Table) -> Option<Table> {
             span,
         );
     }
-    Some(Table { rows, ..table })
+    (cx.errors.len() == errors_before).then_some(table)
 }
 
-fn import(cx: &mut Ctx, path: &ast::Name) -> Option<Table> {
+fn import(cx: &mut Ctx, path: &ast::Name) -> Option<Table<'static>> {
     let id = match cx.sources.import(&path.text) {
         Ok(id) => id,
         Err(e) => {
-            cx.error(import_problem(&path.text, e), path.span);
+            cx.error(e.problem(&path.text, true), path.span);
             return None;
         }
     };
@@ -128,49 +117,10 @@ fn import(cx: &mut Ctx, path: &ast::Name) -> Option<Table> {
     }
 }
 
-/// The problem with an import, worded for the user.
-pub fn import_problem(written: &str, e: ImportError) -> Problem {
-    match e {
-        ImportError::Escapes => Problem::new(
-            Code::PathEscapes,
-            format!("`{written}` is outside the scenario's folder"),
-            "imports are relative to the scenario and stay inside its folder",
-            "move the file next to the scenario (e.g. into a `data/` folder beside it) and write the path relative to the scenario",
-        ),
-        ImportError::NoFolder => Problem::new(
-            Code::Unreadable,
-            format!("cannot import `{written}` from a scenario that is not a file"),
-            "this scenario was not read from a file",
-            "save the scenario to a file and check that file, or write the table inline",
-        ),
-        ImportError::Unreadable(reason) => Problem::new(
-            Code::Unreadable,
-            format!("cannot read `{written}`: {reason}"),
-            "this file",
-            "the path is relative to the scenario's folder; check its spelling",
-        ),
-        ImportError::NotText => Problem::new(
-            Code::NotText,
-            format!("`{written}` is not a text file"),
-            "this file is not UTF-8 text",
-            "import a CSV file saved as UTF-8 text",
-        ),
-        ImportError::TooLarge(bytes) => Problem::new(
-            Code::Unreadable,
-            format!("`{written}` is too large ({bytes} bytes)"),
-            "this file",
-            format!(
-                "fbs reads files up to {} MiB; check that this is the right file",
-                crate::source::MAX_FILE_SIZE >> 20
-            ),
-        ),
-    }
-}
-
 /// Reads a CSV table: a header `section,station[m],mass[kg],…` (the first column holds the
 /// names; units in brackets), then one row per section. Blank lines and lines starting with
 /// `#` are skipped; cells are trimmed and may not be quoted or contain commas.
-pub fn csv(text: &str, source: SourceId) -> Result<Table, Vec<Diagnostic>> {
+pub fn csv(text: &str, source: SourceId) -> Result<Table<'static>, Vec<Diagnostic>> {
     let mut errors = Vec::new();
     let mut lines = lines(text).filter(|(_, l)| {
         let t = l.trim();
@@ -225,21 +175,23 @@ pub fn csv(text: &str, source: SourceId) -> Result<Table, Vec<Diagnostic>> {
                 ),
             }
         }
-        rows.push(Row {
+        let span = numbers.last().map_or(name_span, |c| name_span.to(c.span));
+        rows.push(ast::Row {
             name: ast::Name {
                 text: name.trim_matches('"').to_owned(),
                 quoted: false,
                 span: name_span,
             },
             cells: numbers,
+            span,
         });
     }
     if errors.is_empty() {
         Ok(Table {
             source,
             header,
-            columns,
-            rows,
+            columns: Cow::Owned(columns),
+            rows: Cow::Owned(rows),
         })
     } else {
         Err(errors)

@@ -281,7 +281,10 @@ mod tests {
         let f = Slot::new("frequency", Dim::Frequency);
         assert_eq!(si(&q(3.38, Some("Hz")), f, None, "3.38 Hz"), Ok(3.38));
         let wrong = si(&q(3.38, Some("m")), f, None, "3.38 m").unwrap_err();
-        assert_eq!(wrong.help, "write the frequency in Hz, e.g. `frequency 3.38 Hz`");
+        assert_eq!(
+            wrong.help,
+            "write the frequency in Hz, e.g. `frequency 3.38 Hz`"
+        );
         assert_eq!(wrong.code, Code::WrongDimension);
         assert_eq!(
             wrong.message,
@@ -300,7 +303,9 @@ mod tests {
         };
         assert_eq!(si(&q(5.0, None), t, Some(&borrowed), "5   "), Ok(0.005));
         assert_eq!(
-            si(&q(f64::INFINITY, Some("s")), t, None, "1e999").unwrap_err().code,
+            si(&q(f64::INFINITY, Some("s")), t, None, "1e999")
+                .unwrap_err()
+                .code,
             Code::NotFinite
         );
     }

@@ -24,11 +24,20 @@ pub enum ItemKind {
     /// `footbridge "title"`.
     Footbridge(Name),
     Deck(Block<DeckStmt>),
-    Mode { name: Name, body: Block<ModeStmt> },
-    Pedestrian { name: Name, body: Block<PedestrianStmt> },
-    Crowd { name: Name, body: Block<CrowdStmt> },
+    Mode {
+        name: Name,
+        body: Block<ModeStmt>,
+    },
+    Pedestrian {
+        name: Name,
+        body: Block<PedestrianStmt>,
+    },
+    Crowd {
+        name: Name,
+        body: Block<CrowdStmt>,
+    },
     Analysis(Block<AnalysisStmt>),
-    Check(Check),
+    Check(Box<Check>),
     Rules(Rules),
 }
 
@@ -142,7 +151,10 @@ pub enum PedestrianStmt {
     Path(Path),
     StepWidth(Quantity),
     /// `from S1 to S40`.
-    Route { from: Name, to: Name },
+    Route {
+        from: Name,
+        to: Name,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -191,7 +203,11 @@ pub enum AnalysisStmt {
 #[derive(Debug, Clone, PartialEq)]
 pub enum PointRef {
     Named(Name),
-    Explicit { name: Name, offset: Quantity, span: Span },
+    Explicit {
+        name: Name,
+        offset: Quantity,
+        span: Span,
+    },
 }
 
 impl PointRef {

@@ -122,8 +122,12 @@ impl Printer<'_> {
                 self.line(0, t, start, body.open.end as usize);
                 for stmt in &body.stmts {
                     match &stmt.kind {
-                        ModeStmt::Frequency(q) => self.stmt(format!("frequency {}", self.q(q)), stmt.span),
-                        ModeStmt::Damping(q) => self.stmt(format!("damping {}", self.q(q)), stmt.span),
+                        ModeStmt::Frequency(q) => {
+                            self.stmt(format!("frequency {}", self.q(q)), stmt.span)
+                        }
+                        ModeStmt::Damping(q) => {
+                            self.stmt(format!("damping {}", self.q(q)), stmt.span)
+                        }
                         ModeStmt::Shape(t) => self.table(1, "shape", t, stmt.span),
                     }
                 }
@@ -143,7 +147,9 @@ impl Printer<'_> {
                             format!("from {} to {}", self.s(from.span), self.s(to.span))
                         }
                         PedestrianStmt::Path(Path::Along { line, inset }) => match inset {
-                            Some(q) => format!("path along {} inset {}", self.s(line.span), self.q(q)),
+                            Some(q) => {
+                                format!("path along {} inset {}", self.s(line.span), self.q(q))
+                            }
                             None => format!("path along {}", self.s(line.span)),
                         },
                         PedestrianStmt::Path(Path::Offset(v)) => {
@@ -187,7 +193,11 @@ impl Printer<'_> {
                                     .map(|p| match p {
                                         PointRef::Named(n) => self.s(n.span).to_owned(),
                                         PointRef::Explicit { name, offset, .. } => {
-                                            format!("point {} {}", self.s(name.span), self.q(offset))
+                                            format!(
+                                                "point {} {}",
+                                                self.s(name.span),
+                                                self.q(offset)
+                                            )
                                         }
                                     })
                                     .collect();
@@ -213,7 +223,9 @@ impl Printer<'_> {
                         let opts: Vec<String> = block
                             .stmts
                             .iter()
-                            .map(|o| format!("{} {}", self.s(o.kind.key.span), self.s(o.kind.value.span)))
+                            .map(|o| {
+                                format!("{} {}", self.s(o.kind.key.span), self.s(o.kind.value.span))
+                            })
                             .collect();
                         if opts.is_empty() {
                             t.push_str(" {}");
@@ -296,9 +308,18 @@ impl Printer<'_> {
                     let content = Content::Row {
                         table,
                         name: self.s(row.name.span).to_owned(),
-                        cells: row.cells.iter().map(|c| self.s(c.span).to_owned()).collect(),
+                        cells: row
+                            .cells
+                            .iter()
+                            .map(|c| self.s(c.span).to_owned())
+                            .collect(),
                     };
-                    self.line(indent + 1, String::new(), row.span.start as usize, row.span.end as usize);
+                    self.line(
+                        indent + 1,
+                        String::new(),
+                        row.span.start as usize,
+                        row.span.end as usize,
+                    );
                     self.units.last_mut().unwrap().content = content;
                 }
                 self.close(indent, t.close);
@@ -326,11 +347,20 @@ impl Printer<'_> {
     }
 
     fn distribution(&self, d: &Distribution) -> String {
-        format!("{}({}, {})", self.s(d.kind.span), self.q(&d.mean), self.q(&d.sd))
+        format!(
+            "{}({}, {})",
+            self.s(d.kind.span),
+            self.q(&d.mean),
+            self.q(&d.sd)
+        )
     }
 
     fn names(&self, names: &[Name]) -> String {
-        names.iter().map(|n| self.s(n.span)).collect::<Vec<_>>().join(", ")
+        names
+            .iter()
+            .map(|n| self.s(n.span))
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 

@@ -20,38 +20,53 @@ type P<'i> = Pair<'i, Rule>;
 
 /// Parses a scenario text into its syntax tree, or the syntax error that stops it.
 pub fn parse(source: &str) -> Result<File, Vec<Diagnostic>> {
-    match FbsParser::parse(Rule::file, source) {
-        Ok(mut pairs) => Ok(file(pairs.next().expect("the file rule always matches once"))),
-        Err(error) => Err(vec![syntax_error(source, error)]),
+    let mut pairs =
+        FbsParser::parse(Rule::file, source).map_err(|e| vec![syntax_error(source, e)])?;
+    let root = pairs.next().expect("the file rule always matches once");
+    // Table rows are read by hand (see `rows` in the grammar), in source order; conversion
+    // takes them in the same order.
+    let mut tables = Vec::new();
+    for p in root
+        .clone()
+        .into_inner()
+        .flatten()
+        .filter(|p| p.as_rule() == Rule::rows)
+    {
+        tables.push(lex::rows(p.as_str(), p.as_span().start()).map_err(|d| vec![d])?);
     }
+    let mut tables = tables.into_iter();
+    Ok(file(root, &mut tables))
 }
+
+/// The rows of each inline table, in source order.
+type Rows<'a> = std::vec::IntoIter<Vec<Row>>;
 
 fn span(p: &P) -> Span {
     Span::new(p.as_span().start(), p.as_span().end())
 }
 
-fn file(p: P) -> File {
+fn file(p: P, rows: &mut Rows) -> File {
     let items = p
         .into_inner()
         .filter(|p| p.as_rule() != Rule::EOI)
-        .map(item)
+        .map(|p| item(p, rows))
         .collect();
     File { items }
 }
 
-fn item(p: P) -> Item {
+fn item(p: P, rows: &mut Rows) -> Item {
     let s = span(&p);
     let rule = p.as_rule();
     let mut inner = p.into_inner();
     inner.next(); // the item's keyword
     let kind = match rule {
         Rule::footbridge => ItemKind::Footbridge(name(inner.next().unwrap())),
-        Rule::deck => ItemKind::Deck(block(inner, deck_stmt)),
+        Rule::deck => ItemKind::Deck(block(inner, |p| deck_stmt(p, rows))),
         Rule::mode => {
             let n = name(inner.next().unwrap());
             ItemKind::Mode {
                 name: n,
-                body: block(inner, mode_stmt),
+                body: block(inner, |p| mode_stmt(p, rows)),
             }
         }
         Rule::pedestrian => {
@@ -69,7 +84,7 @@ fn item(p: P) -> Item {
             }
         }
         Rule::analysis => ItemKind::Analysis(block(inner, analysis_stmt)),
-        Rule::check => ItemKind::Check(check(s, inner)),
+        Rule::check => ItemKind::Check(Box::new(check(s, inner))),
         Rule::rules => ItemKind::Rules(rules(inner)),
         r => unreachable!("not an item: {r:?}"),
     };
@@ -79,7 +94,7 @@ fn item(p: P) -> Item {
 /// `open stmt* close`, each statement converted by `convert`.
 fn block<'i, S>(
     mut inner: pest::iterators::Pairs<'i, Rule>,
-    convert: fn(P<'i>) -> S,
+    mut convert: impl FnMut(P<'i>) -> S,
 ) -> Block<S> {
     let open = span(&inner.next().unwrap());
     let mut stmts = Vec::new();
@@ -105,15 +120,15 @@ fn args(p: P) -> pest::iterators::Pairs<Rule> {
     inner
 }
 
-fn deck_stmt(p: P) -> DeckStmt {
-    DeckStmt::Sections(table(args(p).next().unwrap()))
+fn deck_stmt(p: P, rows: &mut Rows) -> DeckStmt {
+    DeckStmt::Sections(table(args(p).next().unwrap(), rows))
 }
 
-fn mode_stmt(p: P) -> ModeStmt {
+fn mode_stmt(p: P, rows: &mut Rows) -> ModeStmt {
     match p.as_rule() {
         Rule::frequency => ModeStmt::Frequency(quantity(args(p).next().unwrap())),
         Rule::damping => ModeStmt::Damping(quantity(args(p).next().unwrap())),
-        Rule::shape => ModeStmt::Shape(table(args(p).next().unwrap())),
+        Rule::shape => ModeStmt::Shape(table(args(p).next().unwrap(), rows)),
         r => unreachable!("not a mode statement: {r:?}"),
     }
 }
@@ -348,7 +363,7 @@ fn rule_option(p: P) -> RuleOption {
     }
 }
 
-fn table(p: P) -> Table {
+fn table(p: P, rows: &mut Rows) -> Table {
     match p.as_rule() {
         Rule::import => Table::Import(name(args(p).next().unwrap())),
         Rule::inline => {
@@ -356,13 +371,15 @@ fn table(p: P) -> Table {
             let header = inner.next().unwrap();
             let header_span = span(&header);
             let columns = header.into_inner().map(column).collect();
-            let block = block(inner, row);
+            let open = span(&inner.next().unwrap());
+            inner.next(); // the rows, read by `lex::rows` before conversion
+            let close = span(&inner.next().unwrap());
             Table::Inline(InlineTable {
                 header: header_span,
                 columns,
-                open: block.open,
-                rows: block.stmts.into_iter().map(|s| s.kind).collect(),
-                close: block.close,
+                open,
+                rows: rows.next().expect("one row list per inline table"),
+                close,
             })
         }
         r => unreachable!("not a table: {r:?}"),
@@ -375,16 +392,6 @@ fn column(p: P) -> Column {
     Column {
         name: name(inner.next().unwrap()),
         unit: inner.next().map(name),
-        span: s,
-    }
-}
-
-fn row(p: P) -> Row {
-    let s = span(&p);
-    let mut inner = p.into_inner();
-    Row {
-        name: name(inner.next().unwrap()),
-        cells: inner.map(number).collect(),
         span: s,
     }
 }
@@ -445,13 +452,7 @@ fn name(p: P) -> Name {
 /// reported as such, wherever pest stopped.
 fn syntax_error(source: &str, error: pest::error::Error<Rule>) -> Diagnostic {
     if let Some(open) = lex::unterminated_string(source) {
-        return Problem::new(
-            Code::UnterminatedString,
-            "unterminated string",
-            "this string is not closed on its line",
-            "close the string with `\"` before the end of the line (write `\\\"` for a quote inside it)",
-        )
-        .at(SourceId::SCENARIO, Span::new(open, open + 1));
+        return lex::unterminated(open);
     }
     let at = match error.location {
         pest::error::InputLocation::Pos(p) => p,
@@ -468,7 +469,11 @@ fn syntax_error(source: &str, error: pest::error::Error<Rule>) -> Diagnostic {
     };
     let found = lex::token_at(source, at);
     // At the end of the file, point just after the last token rather than past the last line.
-    let at = if found.is_none() { source.trim_end().len() } else { at };
+    let at = if found.is_none() {
+        source.trim_end().len()
+    } else {
+        at
+    };
     let (message, label) = match found {
         Some(t) => (
             format!("unexpected `{t}`"),
@@ -494,11 +499,22 @@ fn or_list(names: &[&str]) -> String {
 
 fn syntax_help(expected: &[&str], found: Option<&str>) -> String {
     let has = |n: &str| expected.contains(&n);
+    const ITEMS: [&str; 8] = [
+        "footbridge",
+        "deck",
+        "mode",
+        "pedestrian",
+        "crowd",
+        "analysis",
+        "check",
+        "rules",
+    ];
     if found.is_none() && has("`}`") {
         "a block opened with `{` is not closed: add `}` at its end".into()
-    } else if found.is_some_and(|t| t.starts_with(|c: char| c.is_ascii_digit() || c == '-')) && has("a section name") {
-        "each table row starts with the section's name, then one bare number per column".into()
-    } else if has("a unit") && found.is_some_and(|t| t.starts_with(|c: char| !c.is_alphanumeric())) {
+    } else if has("`}`") && found.is_some_and(|t| ITEMS.contains(&t)) {
+        "the block before this item is not closed: add `}` at its end".into()
+    } else if has("a unit") && found.is_some_and(|t| t.starts_with(|c: char| !c.is_alphanumeric()))
+    {
         "write a quantity as a number and a unit, e.g. `3.38 Hz`".into()
     } else if has("an item") {
         "the file holds `footbridge`, `deck`, `mode`, `pedestrian`, `crowd`, `analysis`, `check` and `rules` items; see grammar/LANGUAGE.md".into()
@@ -565,8 +581,12 @@ pub fn rule_name(rule: Rule) -> &'static str {
         Rule::stat => "a statistic (`mean`, `sd`, `p95`, `max`)",
         Rule::metric | Rule::peak_accel | Rule::rms_accel | Rule::peak_velocity => "a metric",
         Rule::peak_displacement => "a metric",
-        Rule::k_peak | Rule::k_rms => "a metric (`peak accel`, `rms accel`, `peak velocity`, `peak displacement`)",
-        Rule::k_accel | Rule::k_velocity | Rule::k_displacement => "`accel`, `velocity` or `displacement`",
+        Rule::k_peak | Rule::k_rms => {
+            "a metric (`peak accel`, `rms accel`, `peak velocity`, `peak displacement`)"
+        }
+        Rule::k_accel | Rule::k_velocity | Rule::k_displacement => {
+            "`accel`, `velocity` or `displacement`"
+        }
         Rule::op => "a comparison (`<`, `<=`, `>`, `>=`)",
         Rule::k_ignore | Rule::ignore => "`ignore`",
         Rule::selection | Rule::selector => "a rule set or code",
@@ -577,7 +597,7 @@ pub fn rule_name(rule: Rule) -> &'static str {
         Rule::close => "`}`",
         Rule::inline | Rule::header => "a table `(…) { … }`",
         Rule::column => "a column",
-        Rule::row => "a section name",
+        Rule::rows => "a table row",
         Rule::WHITESPACE | Rule::COMMENT => "a space or comment",
         Rule::item => "an item",
         Rule::ident_char | Rule::name => "a name",

@@ -1,0 +1,165 @@
+//! The `fbs` binary: exit statuses, what goes to stdout and stderr, `fmt` in place, `--check`
+//! and on standard input.
+
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn fbs(args: &[&str]) -> Output {
+    fbs_in(Path::new(env!("CARGO_MANIFEST_DIR")), args, None)
+}
+
+fn fbs_in(dir: &Path, args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fbs"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("NO_COLOR")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    input.write_all(stdin.unwrap_or("").as_bytes()).unwrap();
+    drop(input);
+    child.wait_with_output().unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8(bytes.to_vec()).unwrap()
+}
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+#[test]
+fn check_prints_a_summary_and_exits_0() {
+    let out = fbs(&[
+        "check",
+        "scenarios/bumerang-synthetic.fbs",
+        "scenarios/simply-supported.fbs",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(out.stderr.is_empty());
+    settings().bind(|| insta::assert_snapshot!("cli_check_ok", text(&out.stdout)));
+}
+
+#[test]
+fn check_reports_every_error_and_exits_2() {
+    let out = fbs(&[
+        "check",
+        "scenarios/simply-supported.fbs",
+        "scenarios/invalid/wrong-dimension.fbs",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stdout).contains("simply-supported.fbs: "),
+        "valid files are still summarised"
+    );
+    let err = text(&out.stderr);
+    assert!(err.contains("error[E111]"));
+    assert!(
+        err.contains("scenarios/invalid/wrong-dimension.fbs:12:13"),
+        "{err}"
+    );
+    assert!(err.ends_with("1 error; nothing was run\n"));
+    assert!(
+        !err.contains('\u{1b}'),
+        "no colour when stderr is not a terminal"
+    );
+}
+
+#[test]
+fn a_missing_file_is_an_invalid_scenario() {
+    let out = fbs(&["check", "scenarios/no-such.fbs"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cannot read `scenarios/no-such.fbs`"));
+}
+
+#[test]
+fn command_line_mistakes_exit_2_and_help_exits_0() {
+    assert_eq!(fbs(&["check"]).status.code(), Some(2));
+    assert_eq!(fbs(&["explode"]).status.code(), Some(2));
+    let help = fbs(&["--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    settings().bind(|| {
+        insta::assert_snapshot!("cli_help", text(&help.stdout));
+        insta::assert_snapshot!("cli_check_help", text(&fbs(&["check", "--help"]).stdout));
+        insta::assert_snapshot!("cli_fmt_help", text(&fbs(&["fmt", "--help"]).stdout));
+    });
+}
+
+#[test]
+fn fmt_check_reports_and_fmt_rewrites_in_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let messy = "footbridge   \"x\"\ncheck:peak accel at C<0.7 m/s^2 # limit\n";
+    let canonical = "footbridge \"x\"\ncheck: peak accel at C < 0.7 m/s^2  # limit\n";
+    std::fs::write(dir.path().join("a.fbs"), messy).unwrap();
+    std::fs::write(dir.path().join("b.fbs"), canonical).unwrap();
+
+    let check = fbs_in(dir.path(), &["fmt", "--check", "a.fbs", "b.fbs"], None);
+    assert_eq!(check.status.code(), Some(1));
+    assert_eq!(text(&check.stdout), "would reformat a.fbs\n");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("a.fbs")).unwrap(),
+        messy,
+        "--check writes nothing"
+    );
+
+    let write = fbs_in(dir.path(), &["fmt", "a.fbs", "b.fbs"], None);
+    assert_eq!(write.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("a.fbs")).unwrap(),
+        canonical
+    );
+    assert_eq!(
+        fbs_in(dir.path(), &["fmt", "--check", "a.fbs"], None)
+            .status
+            .code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn fmt_filters_standard_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = fbs_in(
+        dir.path(),
+        &["fmt", "-"],
+        Some("rules   en1990,setra{class II comfort mean}"),
+    );
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        text(&out.stdout),
+        "rules en1990, setra { class II  comfort mean }\n"
+    );
+    let check = fbs_in(dir.path(), &["fmt", "--check", "-"], Some("rules en1990\n"));
+    assert_eq!(check.status.code(), Some(0));
+}
+
+#[test]
+fn fmt_leaves_unparsable_files_alone_and_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.fbs"), "deck {").unwrap();
+    let out = fbs_in(dir.path(), &["fmt", "bad.fbs"], None);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("error[E100]"));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("bad.fbs")).unwrap(),
+        "deck {"
+    );
+}
+
+#[test]
+fn fmt_formats_files_with_semantic_errors() {
+    let out = fbs(&["fmt", "--check", "scenarios/invalid/unknown-unit.fbs"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "fixtures are in canonical layout"
+    );
+}

@@ -1,0 +1,195 @@
+//! No input makes the front end panic: arbitrary bytes, soups of the language's own tokens,
+//! and valid scenarios with tokens cut out or inserted. Whenever such an input parses, the
+//! formatter keeps its meaning: the formatted text parses, checks to the same result, and
+//! formats to itself.
+
+use proptest::prelude::*;
+
+use fbs::source::Sources;
+use fbs::syntax::fmt::format_source;
+
+const BUMERANG: &str = include_str!("../scenarios/bumerang-synthetic.fbs");
+
+/// What checking gives, comparable across texts: the scenario, or the error codes.
+fn outcome(text: &str) -> Result<fbs::model::Scenario, Vec<fbs::diag::Code>> {
+    fbs::check(Sources::in_memory("soup.fbs", text))
+        .map(|l| l.scenario.into_inner())
+        .map_err(|f| {
+            let mut codes: Vec<_> = f.diagnostics.iter().map(|d| d.code).collect();
+            codes.sort();
+            codes
+        })
+}
+
+fn exercise(text: &str) {
+    let checked = outcome(text);
+    let Ok(formatted) = format_source(text) else {
+        return;
+    };
+    let reformatted = format_source(&formatted).expect("formatted text parses");
+    assert_eq!(reformatted, formatted, "idempotent");
+    assert_eq!(
+        outcome(&formatted),
+        checked,
+        "formatting changed the meaning"
+    );
+    // Rendering must not panic either.
+    if let Err(f) = fbs::check(Sources::in_memory("soup.fbs", text)) {
+        let _ = f.render(fbs::diag::Style::Plain);
+    }
+}
+
+const TOKENS: &[&str] = &[
+    "footbridge",
+    "deck",
+    "sections",
+    "from",
+    "mode",
+    "frequency",
+    "damping",
+    "shape",
+    "pedestrian",
+    "mass",
+    "weight",
+    "speed",
+    "pacing",
+    "path",
+    "along",
+    "inset",
+    "offset",
+    "step",
+    "width",
+    "to",
+    "crowd",
+    "density",
+    "runs",
+    "duration",
+    "warmup",
+    "seed",
+    "direction",
+    "forward",
+    "both",
+    "analysis",
+    "method",
+    "response",
+    "at",
+    "points",
+    "point",
+    "time",
+    "check",
+    "for",
+    "by",
+    "rules",
+    "ignore",
+    "normal",
+    "lognormal",
+    "peak",
+    "rms",
+    "accel",
+    "velocity",
+    "displacement",
+    "mean",
+    "p95",
+    "bending",
+    "coupled",
+    "factors",
+    "A",
+    "C",
+    "G",
+    "centreline",
+    "S0",
+    "S1",
+    "V1",
+    "setra",
+    "SETRA-FREQ",
+    "class",
+    "II",
+    "{",
+    "}",
+    "(",
+    ")",
+    ",",
+    ":",
+    "<",
+    "<=",
+    ">",
+    "0",
+    "1",
+    "-1.5",
+    "2.5e3",
+    "1e999",
+    "m",
+    "Hz",
+    "%",
+    "kg",
+    "kg*m^2",
+    "m/s^2",
+    "ped/m²",
+    "1/m",
+    "\"x\"",
+    "\"",
+    "# c\n",
+    "\n",
+    "station",
+    "phi_w",
+    "phi_theta",
+    "phi_A",
+    "phi_C",
+    "\"data/x.csv\"",
+];
+
+fn soup() -> impl Strategy<Value = String> {
+    prop::collection::vec(prop::sample::select(TOKENS), 0..80).prop_map(|t| t.join(" "))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        exercise(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn token_soups_never_panic(text in soup()) {
+        exercise(&text);
+    }
+
+    #[test]
+    fn damaged_scenarios_never_panic(cut in 0..BUMERANG.len(), len in 0usize..40, insert in prop::sample::select(TOKENS)) {
+        let at = (0..=cut).rev().find(|&i| BUMERANG.is_char_boundary(i)).unwrap();
+        let end = (at + len..=BUMERANG.len()).find(|&i| BUMERANG.is_char_boundary(i)).unwrap_or(BUMERANG.len());
+        let text = format!("{} {insert} {}", &BUMERANG[..at], &BUMERANG[end..]);
+        exercise(&text);
+    }
+}
+
+#[test]
+fn hostile_inputs_are_rejected_without_panicking() {
+    let long_line = "x".repeat(200_000);
+    let deep = "deck { ".repeat(10_000);
+    let rows = format!(
+        "deck {{ sections (station m) {{ {} }} }}",
+        "S 1 ".repeat(50_000)
+    );
+    let many_errors = format!(
+        "footbridge \"x\"\ndeck {{ sections (station m, mass kg, inertia kg*m^2, A m, C m) {{ {} }} }}",
+        (0..5000)
+            .map(|i| format!("S{i} 0 -1 -1 1 -1\n"))
+            .collect::<String>()
+    );
+    for text in [&long_line, &deep, &rows, &many_errors, &"\0".repeat(1000)] {
+        exercise(text);
+    }
+    let f = fbs::check(Sources::in_memory("x.fbs", long_line.clone())).unwrap_err();
+    assert!(
+        f.render(fbs::diag::Style::Plain).len() < 2_000,
+        "long lines are shown as a window"
+    );
+    let f = fbs::check(Sources::in_memory("x.fbs", many_errors)).unwrap_err();
+    assert!(f.diagnostics.len() > 5000);
+    assert!(
+        f.render(fbs::diag::Style::Plain).contains("more"),
+        "long error lists are cut"
+    );
+}

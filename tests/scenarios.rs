@@ -1,0 +1,82 @@
+//! Every scenario in `scenarios/` checks clean and its summary is snapshotted; every fixture in
+//! `scenarios/invalid/` fails with one kind of error, each with a location and a hint, and its
+//! rendered diagnostics are snapshotted.
+
+use std::path::{Path, PathBuf};
+
+use fbs::diag::Style;
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+/// The path as a user would type it from the repository root, so snapshots hold no machine paths.
+fn relative(path: &Path) -> PathBuf {
+    path.strip_prefix(env!("CARGO_MANIFEST_DIR"))
+        .unwrap()
+        .to_path_buf()
+}
+
+#[test]
+fn valid_scenarios_check_clean() {
+    settings().bind(|| {
+        insta::glob!("../scenarios", "*.fbs", |path| {
+            let loaded = match fbs::load(&relative(path)) {
+                Ok(l) => l,
+                Err(f) => panic!("{} is invalid:\n{}", path.display(), f.render(Style::Plain)),
+            };
+            insta::assert_snapshot!("summary", fbs::summary::summary(&loaded));
+        });
+    });
+}
+
+#[test]
+fn invalid_fixtures_fail_with_one_kind_of_error() {
+    settings().bind(|| {
+        insta::glob!("../scenarios/invalid", "*.fbs", |path| {
+            let failure = fbs::load(&relative(path)).expect_err("fixture must be invalid");
+            let d = &failure.diagnostics;
+            assert!(!d.is_empty());
+            assert!(
+                d.iter().all(|x| x.code == d[0].code),
+                "{}: one error kind per fixture, found {:?}",
+                path.display(),
+                d.iter().map(|x| x.code).collect::<Vec<_>>()
+            );
+            assert!(
+                d.iter()
+                    .all(|x| !x.help.is_empty() && !x.label.is_empty() && !x.message.is_empty())
+            );
+            for x in d {
+                let first = x.message.chars().next().unwrap();
+                assert!(
+                    !first.is_uppercase() && !x.message.ends_with('.'),
+                    "{}",
+                    x.message
+                );
+            }
+            insta::assert_snapshot!("diagnostics", failure.render(Style::Plain));
+        });
+    });
+}
+
+#[test]
+fn checking_twice_gives_the_same_scenario() {
+    let a = fbs::load(Path::new("scenarios/two-modes.fbs")).unwrap();
+    let b = fbs::load(Path::new("scenarios/two-modes.fbs")).unwrap();
+    assert_eq!(*a.scenario, *b.scenario);
+}
+
+#[test]
+fn the_readme_tour_is_a_valid_scenario() {
+    let readme = include_str!("../README.md");
+    let start = readme.find("```fbs\n").expect("the README has a tour") + 7;
+    let end = start + readme[start..].find("```").unwrap();
+    let sources = fbs::source::Sources::in_memory("README.md", &readme[start..end]);
+    if let Err(f) = fbs::check(sources) {
+        panic!("{}", f.render(Style::Plain));
+    }
+}
