@@ -3,6 +3,10 @@
 //!
 //! Exit status: 0 all well, 1 `fmt --check` found a file to reformat, 2 an invalid scenario
 //! or command line, 3 an internal error (a bug).
+//!
+//! A new subcommand is a variant of `Command` with its own `Args` struct and one function
+//! returning an [`Exit`]; it reads scenarios with [`crate::load`] (exactly what `check` does)
+//! and prints a [`crate::Failure`] with [`report`].
 
 use std::io::{IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
@@ -12,7 +16,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::diag::Style;
 use crate::source::Sources;
-use crate::{Failure, diag, syntax};
+use crate::{Failure, syntax};
 
 /// Exit statuses of `fbs`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -89,11 +93,11 @@ struct FmtArgs {
 /// Runs `fbs` with the process's arguments.
 pub fn main() -> ExitCode {
     install_panic_hook();
-    run(std::env::args_os()).into()
+    dispatch(std::env::args_os()).into()
 }
 
 /// Runs `fbs` with the given arguments (the first is the program name).
-pub fn run<I, T>(args: I) -> Exit
+pub fn dispatch<I, T>(args: I) -> Exit
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
@@ -262,9 +266,4 @@ fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
-}
-
-/// Used by `diag` users that render outside the CLI.
-pub fn render(failure: &Failure) -> String {
-    diag::render(&failure.diagnostics, &failure.sources, Style::Plain)
 }

@@ -307,28 +307,31 @@ impl fmt::Debug for Shown<'_> {
     }
 }
 
+/// The headline: `error[E111]: expected a frequency (Hz), found a length (m)`.
 impl fmt::Display for Shown<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diagnostic.message)
+        let d = self.diagnostic;
+        write!(f, "error[{}]: {}", d.code.id(), d.message)
     }
 }
 
 impl std::error::Error for Shown<'_> {}
 
 impl miette::Diagnostic for Shown<'_> {
-    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        Some(Box::new(format!("error[{}]", self.diagnostic.code.id())))
-    }
-
     fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
         Some(Box::new(&self.diagnostic.help))
     }
 
+    // A file that could not be read has no text to show: its diagnostic is the message (which
+    // names the file) and the hint.
     fn source_code(&self) -> Option<&dyn SourceCode> {
-        Some(self)
+        (!self.unread()).then_some(self as &dyn SourceCode)
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if self.unread() {
+            return None;
+        }
         let d = self.diagnostic;
         let text = &self.source.text;
         let clip = |s: Span| {
@@ -345,6 +348,13 @@ impl miette::Diagnostic for Shown<'_> {
             .iter()
             .map(move |(s, label)| LabeledSpan::new_with_span(Some(label.clone()), clip(*s)));
         Some(Box::new(primary.chain(notes)))
+    }
+}
+
+impl Shown<'_> {
+    fn unread(&self) -> bool {
+        self.source.text.is_empty()
+            && matches!(self.diagnostic.code, Code::Unreadable | Code::NotText)
     }
 }
 

@@ -79,9 +79,8 @@ fn roles(cx: &mut Ctx, table: &Table) -> Option<Vec<(Role, f64)>> {
         let Some(unit) = &c.unit else {
             let help = if known.is_some() {
                 format!(
-                    "write the unit after the column name, e.g. `{} {}`",
-                    c.name.text,
-                    dim.si()
+                    "write the unit after the column name, e.g. `{}`",
+                    table.column_example(&c.name.text, dim.si())
                 )
             } else {
                 COLUMNS_HELP.to_owned()
@@ -141,7 +140,15 @@ fn roles(cx: &mut Ctx, table: &Table) -> Option<Vec<(Role, f64)>> {
                 );
                 ok = false;
             }
-            Err(p) => {
+            Err(mut p) => {
+                if p.code == Code::WrongDimension {
+                    let example = table.column_example(&c.name.text, dim.si());
+                    p.help = format!(
+                        "write the {} in {}, e.g. `{example}`",
+                        c.name.text,
+                        dim.si()
+                    );
+                }
                 table.error(cx, p, unit.span);
                 ok = false;
             }

@@ -276,7 +276,10 @@ fn columns(cx: &mut Ctx, table: &Table) -> Option<(Form, f64)> {
                         Code::BareNumber,
                         "missing unit for column `phi_theta`: expected a rotation per length (1/m)",
                         "this column has no unit",
-                        "the rotational amplitude is per metre: write `phi_theta 1/m` (or `rad/m`)",
+                        format!(
+                            "the rotational amplitude is per metre: write `{}` (or `rad/m`)",
+                            table.column_example("phi_theta", "1/m")
+                        ),
                     ),
                     c.span,
                 );

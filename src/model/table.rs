@@ -25,6 +25,16 @@ impl Table<'_> {
         cx.errors.push(problem.at(self.source, span));
     }
 
+    /// How a column with its unit is written in this table: `station m` inline,
+    /// `station[m]` in a CSV header.
+    pub fn column_example(&self, name: &str, unit: &str) -> String {
+        if self.source == SourceId::SCENARIO {
+            format!("{name} {unit}")
+        } else {
+            format!("{name}[{unit}]")
+        }
+    }
+
     /// Index of the column of that name.
     pub fn column(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c.name.text == name)
