@@ -9,6 +9,24 @@ use fbs::source::Sources;
 use fbs::syntax::fmt::format_source;
 
 const BUMERANG: &str = include_str!("../scenarios/bumerang-synthetic.fbs");
+const SIMPLE: &str = include_str!("../scenarios/simply-supported.fbs");
+
+/// Byte offsets of the spaces and newlines between tokens (outside strings and comments),
+/// where a comment or blank line may be inserted without changing the tokens.
+fn gaps(text: &str) -> Vec<usize> {
+    let comments = fbs::syntax::lex::comments(text);
+    let mut in_string = false;
+    let mut out = Vec::new();
+    for (i, c) in text.char_indices() {
+        let in_comment = comments.iter().any(|k| k.span.range().contains(&i));
+        match c {
+            '"' if !in_comment => in_string = !in_string,
+            ' ' | '\n' if !in_string && !in_comment => out.push(i),
+            _ => {}
+        }
+    }
+    out
+}
 
 /// What checking gives, comparable across texts: the scenario, or the error codes.
 fn outcome(text: &str) -> Result<fbs::model::Scenario, Vec<fbs::diag::Code>> {
@@ -144,6 +162,40 @@ fn soup() -> impl Strategy<Value = String> {
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Comments and blank lines anywhere between tokens: formatting keeps every comment, in
+    /// order, and the scenario's meaning, and is idempotent.
+    #[test]
+    fn comments_anywhere_survive_formatting(
+        picks in prop::collection::vec((any::<prop::sample::Index>(), 0..3u8), 1..12),
+        simple in any::<bool>(),
+    ) {
+        let text = if simple { SIMPLE } else { BUMERANG };
+        let gaps = gaps(text);
+        let mut at: Vec<(usize, u8)> = picks.iter().map(|(i, k)| (gaps[i.index(gaps.len())], *k)).collect();
+        at.sort();
+        at.dedup_by_key(|x| x.0);
+        let mut damaged = String::new();
+        let mut last = 0;
+        for (n, (i, kind)) in at.iter().enumerate() {
+            damaged.push_str(&text[last..*i]);
+            damaged.push_str(match kind {
+                0 => " # inserted\n",
+                1 => "\n\n# inserted\n",
+                _ => "\n\n\n",
+            });
+            let _ = n;
+            last = *i;
+        }
+        damaged.push_str(&text[last..]);
+        let formatted = format_source(&damaged).expect("still parses");
+        prop_assert_eq!(outcome(&formatted), outcome(text));
+        prop_assert_eq!(format_source(&formatted).unwrap(), formatted.clone());
+        let comments = |t: &str| {
+            fbs::syntax::lex::comments(t).iter().map(|c| t[c.span.range()].trim_end().to_owned()).collect::<Vec<_>>().join(" ")
+        };
+        prop_assert_eq!(comments(&formatted), comments(&damaged));
+    }
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {

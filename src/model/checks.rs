@@ -25,10 +25,7 @@ pub fn check(
     for (c, span) in checks {
         let name = match &c.name {
             Some(n) => n.text.clone(),
-            None => cx.text()[c.body.range()]
-                .split_whitespace()
-                .collect::<Vec<_>>()
-                .join(" "),
+            None => crate::syntax::fmt::check_body(cx.text(), c),
         };
         let name_span = c.name.as_ref().map_or(c.body, |n| n.span);
         if let Some(first) = names.get(&name) {

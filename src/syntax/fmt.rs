@@ -7,6 +7,7 @@
 //! statement, a comment after code on the same line stays at the end of that line.
 
 use crate::diag::Diagnostic;
+use crate::model::Metric;
 use crate::syntax::ast::*;
 use crate::syntax::lex;
 
@@ -250,38 +251,10 @@ impl Printer<'_> {
     }
 
     fn check(&self, c: &Check) -> String {
-        let mut t = String::from("check");
-        if let Some(n) = &c.name {
-            t.push(' ');
-            t.push_str(self.s(n.span));
+        match &c.name {
+            Some(n) => format!("check {}: {}", self.s(n.span), check_body(self.src, c)),
+            None => format!("check: {}", check_body(self.src, c)),
         }
-        t.push(':');
-        if let Some(s) = &c.stat {
-            t.push(' ');
-            t.push_str(self.s(s.span));
-        }
-        let metric: Vec<&str> = self.s(c.metric.span).split_whitespace().collect();
-        t.push(' ');
-        t.push_str(&metric.join(" "));
-        t.push_str(" at ");
-        t.push_str(self.s(c.point.span));
-        if let Some(s) = &c.section {
-            t.push_str(" at ");
-            t.push_str(self.s(s.span));
-        }
-        if !c.cases.is_empty() {
-            t.push_str(" for ");
-            t.push_str(&self.names(&c.cases));
-        }
-        if let Some(m) = &c.method {
-            t.push_str(" by ");
-            t.push_str(self.s(m.span));
-        }
-        t.push(' ');
-        t.push_str(self.s(c.op.span));
-        t.push(' ');
-        t.push_str(&self.q(&c.limit));
-        t
     }
 
     fn table(&mut self, indent: usize, keyword: &str, t: &Table, span: crate::source::Span) {
@@ -362,6 +335,47 @@ impl Printer<'_> {
             .collect::<Vec<_>>()
             .join(", ")
     }
+}
+
+/// A check's text after the colon, token by token with single spaces and without comments:
+/// `mean peak accel at C for flow < 1.0 m/s^2`. It also names a check that has no name.
+pub fn check_body(src: &str, c: &Check) -> String {
+    let s = |span: crate::source::Span| &src[span.range()];
+    let q = |q: &Quantity| match &q.unit {
+        Some(u) => format!("{} {}", s(q.number.span), s(u.span)),
+        None => s(q.number.span).to_owned(),
+    };
+    let mut t = String::new();
+    if let Some(stat) = &c.stat {
+        t.push_str(s(stat.span));
+        t.push(' ');
+    }
+    t.push_str(match c.metric.value {
+        Metric::PeakAccel => "peak accel",
+        Metric::RmsAccel => "rms accel",
+        Metric::PeakVelocity => "peak velocity",
+        Metric::PeakDisplacement => "peak displacement",
+    });
+    t.push_str(" at ");
+    t.push_str(s(c.point.span));
+    if let Some(section) = &c.section {
+        t.push_str(" at ");
+        t.push_str(s(section.span));
+    }
+    if !c.cases.is_empty() {
+        let cases: Vec<&str> = c.cases.iter().map(|n| s(n.span)).collect();
+        t.push_str(" for ");
+        t.push_str(&cases.join(", "));
+    }
+    if let Some(m) = &c.method {
+        t.push_str(" by ");
+        t.push_str(s(m.span));
+    }
+    t.push(' ');
+    t.push_str(s(c.op.span));
+    t.push(' ');
+    t.push_str(&q(&c.limit));
+    t
 }
 
 /// A printed line with its comments.
