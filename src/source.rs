@@ -58,7 +58,7 @@ fn clamp(offset: usize) -> u32 {
 }
 
 /// Which source a span points into: the scenario is always `SourceId::SCENARIO`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct SourceId(u32);
 
 impl SourceId {

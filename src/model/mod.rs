@@ -52,7 +52,8 @@ pub fn check(
         Some(s) if cx.errors.is_empty() => Ok(Checked::new(s)),
         _ => {
             let mut errors = cx.errors;
-            errors.sort_by_key(|d| (d.source != SourceId::SCENARIO, d.span.start));
+            // The scenario's errors first, then each imported file's, each in reading order.
+            errors.sort_by_key(|d| (d.source, d.span.start));
             Err(errors)
         }
     }
