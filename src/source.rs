@@ -2,7 +2,7 @@
 //!
 //! Spans are byte ranges into one source; a diagnostic says which source it points into, so a
 //! bad CSV cell is shown at the CSV's own line and column. Lines and columns are computed only
-//! when a diagnostic is rendered.
+//! when a diagnostic is rendered (by miette).
 
 use std::path::{Component, Path, PathBuf};
 
@@ -42,14 +42,6 @@ impl Span {
 
     pub fn range(self) -> std::ops::Range<usize> {
         self.start as usize..self.end as usize
-    }
-
-    pub fn len(self) -> usize {
-        (self.end - self.start) as usize
-    }
-
-    pub fn is_empty(self) -> bool {
-        self.start == self.end
     }
 }
 
@@ -268,15 +260,6 @@ fn display(path: &Path) -> String {
     clean.to_string_lossy().replace('\\', "/")
 }
 
-/// 1-based line and column (in characters) of a byte offset.
-pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..floor_char_boundary(text, offset)];
-    let line = before.matches('\n').count() + 1;
-    let start = before.rfind('\n').map_or(0, |i| i + 1);
-    (line, before[start..].chars().count() + 1)
-}
-
 /// The largest char boundary at or before `offset`.
 pub fn floor_char_boundary(text: &str, offset: usize) -> usize {
     let mut i = offset.min(text.len());
@@ -289,15 +272,6 @@ pub fn floor_char_boundary(text: &str, offset: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn line_and_column_count_characters() {
-        let text = "ab\nc²d\n";
-        assert_eq!(line_col(text, 0), (1, 1));
-        assert_eq!(line_col(text, 3), (2, 1));
-        assert_eq!(line_col(text, 6), (2, 3));
-        assert_eq!(line_col(text, 99), (3, 1));
-    }
 
     #[test]
     fn imports_stay_inside_the_scenario_folder() {
