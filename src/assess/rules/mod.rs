@@ -1,3 +1,78 @@
-//! Built-in design-code rules (EN 1990, Sétra, HIVOSS).
+//! Built-in design-code rules (EN 1990, Sétra, HIVOSS), in ruff's shape: one rule per file
+//! with its explanation beside it, one [`registry`], selection resolved once by [`selection`].
 
+pub mod en1990;
+pub mod hivoss;
 pub mod registry;
+pub mod selection;
+pub mod setra;
+mod shared;
+
+use super::observations::Observation;
+use super::outcome::{Governing, Outcome};
+use crate::model::Scenario;
+
+/// What a rule sees: the scenario, every computed value, and its set's options.
+pub struct Context<'a> {
+    pub scenario: &'a Scenario,
+    pub observations: &'a [Observation],
+    /// Options of the rule's set, e.g. `[("class", "II")]`, already validated.
+    pub options: &'a [(String, String)],
+}
+
+impl Context<'_> {
+    /// The value of an option of the rule's set, if given.
+    pub fn option(&self, key: &str) -> Option<&str> {
+        self.options
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+/// One finding of a rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finding {
+    pub code: &'static str,
+    pub outcome: Outcome,
+    /// One line in the reader's terms, e.g. "V2 at 3.38 Hz is in Sétra range 3 (low risk)".
+    pub message: String,
+    /// The governing value and the limit it was held against, SI units, when there are any.
+    pub value: Option<f64>,
+    pub limit: Option<f64>,
+    pub governing: Option<Governing>,
+}
+
+impl Finding {
+    /// A finding with a message only (informational, or inconclusive with its reason).
+    pub fn note(code: &'static str, outcome: Outcome, message: String) -> Finding {
+        Finding {
+            code,
+            outcome,
+            message,
+            value: None,
+            limit: None,
+            governing: None,
+        }
+    }
+}
+
+/// Runs every selected rule, in registry order.
+pub fn evaluate(
+    scenario: &Scenario,
+    observations: &[Observation],
+    selection: &selection::Selection,
+) -> Vec<Finding> {
+    selection
+        .rules
+        .iter()
+        .flat_map(|rule| {
+            let ctx = Context {
+                scenario,
+                observations,
+                options: selection.options_of(rule.set),
+            };
+            (rule.evaluate)(&ctx)
+        })
+        .collect()
+}

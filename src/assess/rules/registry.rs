@@ -4,6 +4,8 @@
 //! follows ruff: a selector is a set name (`setra`), a full code (`SETRA-COMFORT`) or a code
 //! prefix ending at a dash boundary (`SETRA`, `EN1990-A2`).
 
+use super::{Context, Finding, en1990, hivoss, setra};
+
 /// Whether a rule's numbers are confirmed by the sources in `design-codes.md`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -15,8 +17,8 @@ pub enum Status {
     Unverified,
 }
 
-/// A rule's entry in the registry.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A rule's entry in the registry; each rule's own file defines it beside its explanation.
+#[derive(Debug, Clone, Copy)]
 pub struct RuleInfo {
     pub code: &'static str,
     /// The rule set it belongs to (`en1990`, `setra`, `hivoss`).
@@ -24,6 +26,16 @@ pub struct RuleInfo {
     /// One line: what the rule flags.
     pub summary: &'static str,
     pub status: Status,
+    /// The clause and document the rule comes from.
+    pub clause: &'static str,
+    /// The limits it applies, in words.
+    pub limits: &'static str,
+    /// Where the numbers come from, with the confidence tags of `design-codes.md`.
+    pub source: &'static str,
+    /// Markdown: what it checks, why, and the source (`fbs explain CODE`).
+    pub explanation: &'static str,
+    /// Produces the rule's findings.
+    pub evaluate: fn(&Context) -> Vec<Finding>,
 }
 
 /// An option a rule set accepts, e.g. `class` for `setra`.
@@ -78,55 +90,16 @@ pub const SETS: &[SetInfo] = &[
     },
 ];
 
+/// Every rule, in report order: by set, screening before limits.
 pub const RULES: &[RuleInfo] = &[
-    RuleInfo {
-        code: "EN1990-A2-VERT",
-        set: "en1990",
-        summary: "vertical deck acceleration above the recommended 0.7 m/s²",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "EN1990-A2-FREQ",
-        set: "en1990",
-        summary: "mode below the frequency that calls for a comfort check (5 Hz vertical, 2.5 Hz torsional)",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "SETRA-FREQ",
-        set: "setra",
-        summary: "mode in a Sétra resonance-risk frequency range",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "SETRA-DENSITY",
-        set: "setra",
-        summary: "crowd density of the footbridge class not analysed",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "SETRA-COMFORT",
-        set: "setra",
-        summary: "vertical acceleration outside the required Sétra comfort level",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "HIVOSS-FREQ",
-        set: "hivoss",
-        summary: "mode in the HIVOSS critical frequency range for vertical walking loads",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "HIVOSS-DENSITY",
-        set: "hivoss",
-        summary: "crowd density of the traffic class not analysed",
-        status: Status::Stable,
-    },
-    RuleInfo {
-        code: "HIVOSS-COMFORT",
-        set: "hivoss",
-        summary: "vertical acceleration outside the required HIVOSS comfort class (unverified limits)",
-        status: Status::Unverified,
-    },
+    en1990::frequency_screening::RULE,
+    en1990::vertical_comfort::RULE,
+    setra::frequency_ranges::RULE,
+    setra::class_density::RULE,
+    setra::comfort::RULE,
+    hivoss::critical_frequency::RULE,
+    hivoss::traffic_density::RULE,
+    hivoss::comfort::RULE,
 ];
 
 /// The set of that name, if any.

@@ -1,0 +1,72 @@
+//! The flat table that checks and rules read: one row per computed response value.
+//!
+//! The solvers' results are nested (case → offset or density → method → section → point);
+//! assessment only ever filters and compares, so it works on this table instead and never
+//! touches solver internals.
+
+use crate::model::{Method, Metric, Stat};
+
+/// Which realisation of a load case a row belongs to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Variant {
+    /// A single walker; `offset` is the path offset of an offset path or sweep, m.
+    Walker { offset: Option<f64> },
+    /// One density of a crowd case: its index in `Crowd::densities` and its value, ped/m².
+    Crowd { index: usize, density: f64 },
+}
+
+/// Statistics of one metric over the Monte Carlo realisations of one crowd density.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Stats {
+    pub mean: f64,
+    pub sd: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+impl Stats {
+    pub fn get(&self, stat: Stat) -> f64 {
+        match stat {
+            Stat::Mean => self.mean,
+            Stat::Sd => self.sd,
+            Stat::P95 => self.p95,
+            Stat::Max => self.max,
+        }
+    }
+}
+
+/// A computed value: one number for a walker, statistics for a crowd, or nothing where the
+/// method is undefined (the factor method where φ_w = 0 at the response section).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Walker(f64),
+    Crowd(Stats),
+    Undefined { reason: String },
+}
+
+impl Value {
+    /// The number a check with statistic `stat` compares: walkers have one value, crowds
+    /// give the statistic; `Err` carries why there is none.
+    pub fn pick(&self, stat: Stat) -> Result<f64, &str> {
+        match self {
+            Value::Walker(v) => Ok(*v),
+            Value::Crowd(s) => Ok(s.get(stat)),
+            Value::Undefined { reason } => Err(reason),
+        }
+    }
+}
+
+/// One computed response value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    /// Index into `Scenario::cases`.
+    pub case: usize,
+    pub variant: Variant,
+    pub method: Method,
+    /// Index into `Analysis::responses`.
+    pub response: usize,
+    /// Index into that response's points.
+    pub point: usize,
+    pub metric: Metric,
+    pub value: Value,
+}

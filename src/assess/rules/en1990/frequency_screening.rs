@@ -1,0 +1,54 @@
+//! `EN1990-A2-FREQ`: which modes call for a comfort check (A2.4.3.2(2)).
+
+use crate::assess::outcome::Outcome;
+use crate::assess::rules::registry::{RuleInfo, Status};
+use crate::assess::rules::shared::{has_bending, has_torsion};
+use crate::assess::rules::{Context, Finding};
+
+/// Below this vertical frequency a comfort check is required, Hz.
+pub const VERTICAL: f64 = 5.0;
+/// Below this torsional (and horizontal) frequency a comfort check is required, Hz.
+pub const TORSIONAL: f64 = 2.5;
+
+pub const RULE: RuleInfo = RuleInfo {
+    code: "EN1990-A2-FREQ",
+    set: "en1990",
+    summary: "mode below the frequency that calls for a comfort check (5 Hz vertical, 2.5 Hz torsional)",
+    status: Status::Stable,
+    clause: "EN 1990:2002/A1:2005, Annex A2, A2.4.3.2(2)",
+    limits: "vertical modes below 5 Hz, torsional modes below 2.5 Hz",
+    source: "design-codes.md §1, source S11 (NBN EN 1990/A1), [S]",
+    explanation: include_str!("frequency_screening.md"),
+    evaluate,
+};
+
+fn evaluate(ctx: &Context) -> Vec<Finding> {
+    ctx.scenario
+        .modes
+        .iter()
+        .map(|mode| {
+            let f = mode.frequency;
+            let vertical = has_bending(mode) && f < VERTICAL;
+            let torsional = has_torsion(mode) && f < TORSIONAL;
+            let message = match (vertical, torsional) {
+                (true, true) => format!(
+                    "{} at {f:.2} Hz is below 5 Hz (vertical) and 2.5 Hz (torsional): a comfort check is required",
+                    mode.name
+                ),
+                (true, false) => format!(
+                    "{} at {f:.2} Hz is below 5 Hz: a vertical comfort check is required",
+                    mode.name
+                ),
+                (false, true) => format!(
+                    "{} at {f:.2} Hz is a torsional mode below 2.5 Hz: a comfort check is required",
+                    mode.name
+                ),
+                (false, false) => format!(
+                    "{} at {f:.2} Hz is above the screening frequencies: no comfort check is required for it",
+                    mode.name
+                ),
+            };
+            Finding::note(RULE.code, Outcome::Info, message)
+        })
+        .collect()
+}

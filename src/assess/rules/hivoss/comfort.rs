@@ -1,0 +1,46 @@
+//! `HIVOSS-COMFORT` (unverified limits): the vertical acceleration must meet the required
+//! comfort class.
+
+use super::traffic_density;
+use crate::assess::rules::registry::{RuleInfo, Status};
+use crate::assess::rules::shared::{is_crowd_at, peak_accels, upper_limit};
+use crate::assess::rules::{Context, Finding};
+
+/// Recalled upper bounds of the vertical comfort classes, m/s² — NOT seen in any source.
+pub const CLASSES: [(&str, f64); 3] = [("CL1", 0.5), ("CL2", 1.0), ("CL3", 2.5)];
+
+pub const RULE: RuleInfo = RuleInfo {
+    code: "HIVOSS-COMFORT",
+    set: "hivoss",
+    summary: "vertical acceleration outside the required HIVOSS comfort class (unverified limits)",
+    status: Status::Unverified,
+    clause: "HIVOSS Design of Footbridges Guideline (2008), Step 3b (comfort classes)",
+    limits: "UNVERIFIED: CL1 ≤ 0.5 m/s², CL2 ≤ 1.0 m/s², CL3 ≤ 2.5 m/s², CL4 above",
+    source: "design-codes.md §3.2: class names from S12 and S24; the limits are recalled [U]",
+    explanation: include_str!("comfort.md"),
+    evaluate,
+};
+
+fn evaluate(ctx: &Context) -> Vec<Finding> {
+    let required = ctx.option("comfort").unwrap_or("CL2");
+    let limit = CLASSES
+        .iter()
+        .find(|(name, _)| *name == required)
+        .map_or(1.0, |(_, bound)| *bound);
+    let density = ctx
+        .option("traffic")
+        .and_then(|tc| traffic_density(tc, ctx.scenario.deck.area()));
+    let observations = peak_accels(ctx, |o| density.is_none_or(|d| is_crowd_at(o, d)));
+    vec![upper_limit(
+        ctx,
+        RULE.code,
+        &observations,
+        limit,
+        |value, holds| {
+            let verdict = if holds { "meets" } else { "misses" };
+            format!(
+                "{value:.3} m/s² {verdict} comfort class {required} (≤ {limit} m/s², unverified limit)"
+            )
+        },
+    )]
+}

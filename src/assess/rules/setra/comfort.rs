@@ -1,0 +1,71 @@
+//! `SETRA-COMFORT`: the vertical acceleration must reach the required Sétra comfort level.
+
+use super::class_density;
+use crate::assess::rules::registry::{RuleInfo, Status};
+use crate::assess::rules::shared::{is_crowd_at, peak_accels, upper_limit};
+use crate::assess::rules::{Context, Finding};
+
+/// Upper bounds of the vertical acceleration ranges of the comfort levels, m/s² (§2.2 via S1).
+pub const LEVELS: [(&str, f64); 3] = [("maximum", 0.5), ("mean", 1.0), ("minimum", 2.5)];
+
+pub const RULE: RuleInfo = RuleInfo {
+    code: "SETRA-COMFORT",
+    set: "setra",
+    summary: "vertical acceleration outside the required Sétra comfort level",
+    status: Status::Stable,
+    clause: "Sétra/AFGC (2006), §2.2 (comfort levels and acceleration ranges)",
+    limits: "vertical: maximum comfort ≤ 0.5 m/s², mean ≤ 1.0 m/s², minimum ≤ 2.5 m/s², above 2.5 m/s² unacceptable",
+    source: "design-codes.md §2.2, SCIA tutorial S1 [S]",
+    explanation: include_str!("comfort.md"),
+    evaluate,
+};
+
+/// The comfort level an acceleration reaches, by name.
+pub fn level_of(accel: f64) -> &'static str {
+    LEVELS
+        .iter()
+        .find(|(_, bound)| accel <= *bound)
+        .map_or("unacceptable", |(name, _)| name)
+}
+
+fn evaluate(ctx: &Context) -> Vec<Finding> {
+    let required = ctx.option("comfort").unwrap_or("mean");
+    let limit = LEVELS
+        .iter()
+        .find(|(name, _)| *name == required)
+        .map_or(1.0, |(_, bound)| *bound);
+    let density = ctx.option("class").and_then(class_density);
+    let observations = peak_accels(ctx, |o| density.is_none_or(|d| is_crowd_at(o, d)));
+    let at = match (ctx.option("class"), density) {
+        (Some(class), Some(d)) => format!(" in the class {class} crowd ({d:.2} ped/m²)"),
+        _ => String::new(),
+    };
+    vec![upper_limit(
+        ctx,
+        RULE.code,
+        &observations,
+        limit,
+        |value, holds| {
+            let reached = level_of(value);
+            let verdict = if holds { "meets" } else { "misses" };
+            format!(
+                "{value:.3} m/s²{at} gives {reached} comfort: {verdict} the required {required} comfort (≤ {limit} m/s²)"
+            )
+        },
+    )]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn levels_include_their_upper_bound() {
+        assert_eq!(level_of(0.0), "maximum");
+        assert_eq!(level_of(0.5), "maximum");
+        assert_eq!(level_of(0.51), "mean");
+        assert_eq!(level_of(1.0), "mean");
+        assert_eq!(level_of(2.5), "minimum");
+        assert_eq!(level_of(2.51), "unacceptable");
+    }
+}
