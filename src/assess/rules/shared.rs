@@ -65,6 +65,42 @@ pub fn upper_limit(
     }
 }
 
+/// A comfort-level rule: the level required by the set's `comfort` option (else `default`)
+/// sets the upper limit from `levels`, held against the crowd at `density` when a class gives
+/// one, else against every load case. `describe(value, holds, required, limit)` words it.
+pub fn comfort_level(
+    ctx: &Context,
+    code: &'static str,
+    levels: &[(&str, f64)],
+    default: &str,
+    density: Option<f64>,
+    describe: impl Fn(f64, bool, &str, f64) -> String,
+) -> Finding {
+    let required = ctx.option("comfort").unwrap_or(default);
+    let limit = levels
+        .iter()
+        .find(|(name, _)| *name == required)
+        .or_else(|| levels.iter().find(|(name, _)| *name == default))
+        .map_or(f64::NAN, |(_, bound)| *bound);
+    let observations = peak_accels(ctx, |o| density.is_none_or(|d| is_crowd_at(o, d)));
+    upper_limit(ctx, code, &observations, limit, |value, holds| {
+        describe(value, holds, required, limit)
+    })
+}
+
+/// One informational finding per mode, worded by `message`.
+pub fn per_mode(
+    ctx: &Context,
+    code: &'static str,
+    message: impl Fn(&Mode) -> String,
+) -> Vec<Finding> {
+    ctx.scenario
+        .modes
+        .iter()
+        .map(|mode| Finding::note(code, Outcome::Info, message(mode)))
+        .collect()
+}
+
 /// Whether an observation is a crowd at (within 0.5 % of) `density`.
 pub fn is_crowd_at(o: &Observation, density: f64) -> bool {
     matches!(o.variant, Variant::Crowd { density: d, .. } if same_density(d, density))

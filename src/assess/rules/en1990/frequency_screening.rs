@@ -1,8 +1,7 @@
 //! `EN1990-A2-FREQ`: which modes call for a comfort check (A2.4.3.2(2)).
 
-use crate::assess::outcome::Outcome;
 use crate::assess::rules::registry::{RuleInfo, Status};
-use crate::assess::rules::shared::{has_bending, has_torsion};
+use crate::assess::rules::shared::{has_bending, has_torsion, per_mode};
 use crate::assess::rules::{Context, Finding};
 
 /// Below this vertical frequency a comfort check is required, Hz.
@@ -23,32 +22,23 @@ pub const RULE: RuleInfo = RuleInfo {
 };
 
 fn evaluate(ctx: &Context) -> Vec<Finding> {
-    ctx.scenario
-        .modes
-        .iter()
-        .map(|mode| {
-            let f = mode.frequency;
-            let vertical = has_bending(mode) && f < VERTICAL;
-            let torsional = has_torsion(mode) && f < TORSIONAL;
-            let message = match (vertical, torsional) {
-                (true, true) => format!(
-                    "{} at {f:.2} Hz is below 5 Hz (vertical) and 2.5 Hz (torsional): a comfort check is required",
-                    mode.name
-                ),
-                (true, false) => format!(
-                    "{} at {f:.2} Hz is below 5 Hz: a vertical comfort check is required",
-                    mode.name
-                ),
-                (false, true) => format!(
-                    "{} at {f:.2} Hz is a torsional mode below 2.5 Hz: a comfort check is required",
-                    mode.name
-                ),
-                (false, false) => format!(
-                    "{} at {f:.2} Hz is above the screening frequencies: no comfort check is required for it",
-                    mode.name
-                ),
-            };
-            Finding::note(RULE.code, Outcome::Info, message)
-        })
-        .collect()
+    per_mode(ctx, RULE.code, |mode| {
+        let (name, f) = (&mode.name, mode.frequency);
+        let vertical = has_bending(mode) && f < VERTICAL;
+        let torsional = has_torsion(mode) && f < TORSIONAL;
+        match (vertical, torsional) {
+            (true, true) => format!(
+                "{name} at {f:.2} Hz is below 5 Hz (vertical) and 2.5 Hz (torsional): a comfort check is required"
+            ),
+            (true, false) => {
+                format!("{name} at {f:.2} Hz is below 5 Hz: a vertical comfort check is required")
+            }
+            (false, true) => format!(
+                "{name} at {f:.2} Hz is a torsional mode below 2.5 Hz: a comfort check is required"
+            ),
+            (false, false) => format!(
+                "{name} at {f:.2} Hz is above the screening frequencies: no comfort check is required for it"
+            ),
+        }
+    })
 }

@@ -3,7 +3,7 @@
 
 use super::traffic_density;
 use crate::assess::rules::registry::{RuleInfo, Status};
-use crate::assess::rules::shared::{is_crowd_at, peak_accels, upper_limit};
+use crate::assess::rules::shared::comfort_level;
 use crate::assess::rules::{Context, Finding};
 
 /// Recalled upper bounds of the vertical comfort classes, m/s² — NOT seen in any source.
@@ -22,21 +22,16 @@ pub const RULE: RuleInfo = RuleInfo {
 };
 
 fn evaluate(ctx: &Context) -> Vec<Finding> {
-    let required = ctx.option("comfort").unwrap_or("CL2");
-    let limit = CLASSES
-        .iter()
-        .find(|(name, _)| *name == required)
-        .map_or(1.0, |(_, bound)| *bound);
     let density = ctx
         .option("traffic")
         .and_then(|tc| traffic_density(tc, ctx.scenario.deck.area()));
-    let observations = peak_accels(ctx, |o| density.is_none_or(|d| is_crowd_at(o, d)));
-    vec![upper_limit(
+    vec![comfort_level(
         ctx,
         RULE.code,
-        &observations,
-        limit,
-        |value, holds| {
+        &CLASSES,
+        "CL2",
+        density,
+        |value, holds, required, limit| {
             let verdict = if holds { "meets" } else { "misses" };
             format!(
                 "{value:.3} m/s² {verdict} comfort class {required} (≤ {limit} m/s², unverified limit)"

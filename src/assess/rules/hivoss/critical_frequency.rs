@@ -1,8 +1,8 @@
 //! `HIVOSS-FREQ`: modes in the critical frequency range for vertical walking loads.
 
 use super::psi_vertical;
-use crate::assess::outcome::Outcome;
 use crate::assess::rules::registry::{RuleInfo, Status};
+use crate::assess::rules::shared::per_mode;
 use crate::assess::rules::{Context, Finding};
 
 pub const RULE: RuleInfo = RuleInfo {
@@ -18,25 +18,20 @@ pub const RULE: RuleInfo = RuleInfo {
 };
 
 fn evaluate(ctx: &Context) -> Vec<Finding> {
-    ctx.scenario
-        .modes
-        .iter()
-        .map(|mode| {
-            let f = mode.frequency;
-            let psi = psi_vertical(f);
-            let message = if psi > 0.0 {
-                let harmonic = if f < 2.4 { "first" } else { "second" };
-                format!(
-                    "{} at {f:.2} Hz is in the critical range of the {harmonic} walking harmonic (ψ = {psi:.2})",
-                    mode.name
-                )
-            } else {
-                format!(
-                    "{} at {f:.2} Hz is outside the critical ranges (ψ = 0)",
-                    mode.name
-                )
-            };
-            Finding::note(RULE.code, Outcome::Info, message)
-        })
-        .collect()
+    per_mode(ctx, RULE.code, |mode| {
+        let f = mode.frequency;
+        let psi = psi_vertical(f);
+        if psi > 0.0 {
+            let harmonic = if f < 2.4 { "first" } else { "second" };
+            format!(
+                "{} at {f:.2} Hz is in the critical range of the {harmonic} walking harmonic (ψ = {psi:.2})",
+                mode.name
+            )
+        } else {
+            format!(
+                "{} at {f:.2} Hz is outside the critical ranges (ψ = 0)",
+                mode.name
+            )
+        }
+    })
 }

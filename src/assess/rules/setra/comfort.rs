@@ -2,7 +2,7 @@
 
 use super::class_density;
 use crate::assess::rules::registry::{RuleInfo, Status};
-use crate::assess::rules::shared::{is_crowd_at, peak_accels, upper_limit};
+use crate::assess::rules::shared::comfort_level;
 use crate::assess::rules::{Context, Finding};
 
 /// Upper bounds of the vertical acceleration ranges of the comfort levels, m/s² (§2.2 via S1).
@@ -29,27 +29,22 @@ pub fn level_of(accel: f64) -> &'static str {
 }
 
 fn evaluate(ctx: &Context) -> Vec<Finding> {
-    let required = ctx.option("comfort").unwrap_or("mean");
-    let limit = LEVELS
-        .iter()
-        .find(|(name, _)| *name == required)
-        .map_or(1.0, |(_, bound)| *bound);
     let density = ctx.option("class").and_then(class_density);
-    let observations = peak_accels(ctx, |o| density.is_none_or(|d| is_crowd_at(o, d)));
     let at = match (ctx.option("class"), density) {
         (Some(class), Some(d)) => format!(" in the class {class} crowd ({d:.2} ped/m²)"),
         _ => String::new(),
     };
-    vec![upper_limit(
+    vec![comfort_level(
         ctx,
         RULE.code,
-        &observations,
-        limit,
-        |value, holds| {
-            let reached = level_of(value);
+        &LEVELS,
+        "mean",
+        density,
+        |value, holds, required, limit| {
             let verdict = if holds { "meets" } else { "misses" };
             format!(
-                "{value:.3} m/s²{at} gives {reached} comfort: {verdict} the required {required} comfort (≤ {limit} m/s²)"
+                "{value:.3} m/s²{at} gives {} comfort: {verdict} the required {required} comfort (≤ {limit} m/s²)",
+                level_of(value)
             )
         },
     )]

@@ -1,8 +1,8 @@
 //! `SETRA-FREQ`: each mode's vertical resonance-risk range.
 
 use super::vertical_range;
-use crate::assess::outcome::Outcome;
 use crate::assess::rules::registry::{RuleInfo, Status};
+use crate::assess::rules::shared::per_mode;
 use crate::assess::rules::{Context, Finding};
 
 pub const RULE: RuleInfo = RuleInfo {
@@ -18,25 +18,17 @@ pub const RULE: RuleInfo = RuleInfo {
 };
 
 fn evaluate(ctx: &Context) -> Vec<Finding> {
-    ctx.scenario
-        .modes
-        .iter()
-        .map(|mode| {
-            let range = vertical_range(mode.frequency);
-            let risk = match range {
-                1 => "maximum risk of resonance",
-                2 => "medium risk of resonance",
-                3 => "low risk of resonance",
-                _ => "negligible risk of resonance",
-            };
-            Finding::note(
-                RULE.code,
-                Outcome::Info,
-                format!(
-                    "{} at {:.2} Hz is in Sétra range {range} ({risk})",
-                    mode.name, mode.frequency
-                ),
-            )
-        })
-        .collect()
+    per_mode(ctx, RULE.code, |mode| {
+        let range = vertical_range(mode.frequency);
+        let risk = match range {
+            1 => "maximum risk of resonance",
+            2 => "medium risk of resonance",
+            3 => "low risk of resonance",
+            _ => "negligible risk of resonance",
+        };
+        format!(
+            "{} at {:.2} Hz is in Sétra range {range} ({risk})",
+            mode.name, mode.frequency
+        )
+    })
 }
