@@ -14,5 +14,7 @@
 //! 3. [`assess`]: user checks and design-code rules.
 
 pub mod assess;
+pub mod config;
 pub mod model;
+pub mod report;
 pub mod solve;

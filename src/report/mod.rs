@@ -1,0 +1,5 @@
+//! Reports: one serialisable [`Report`] rendered as text, JSON or Markdown.
+
+mod format;
+
+pub use format::Format;
