@@ -3,7 +3,7 @@
 
 use super::observations::Observation;
 use super::outcome::{Governing, Outcome, governing_index, margin_percent};
-use crate::model::{Check, Op, Scenario};
+use crate::model::{Check, Scenario};
 
 /// The result of one user check.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,15 +79,5 @@ fn evaluate_one(
         margin_percent: Some(margin_percent(value, check.limit, check.op)),
         governing: Some(Governing::of(scenario, matched[worst])),
         reason: None,
-    }
-}
-
-/// The comparison written back, e.g. `0.0609 < 0.7` with its negation when it fails.
-pub fn op_symbol(op: Op, holds: bool) -> &'static str {
-    match (op, holds) {
-        (Op::Lt, true) | (Op::Ge, false) => "<",
-        (Op::Le, true) | (Op::Gt, false) => "≤",
-        (Op::Gt, true) | (Op::Le, false) => ">",
-        (Op::Ge, true) | (Op::Lt, false) => "≥",
     }
 }

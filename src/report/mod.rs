@@ -1,5 +1,29 @@
 //! Reports: one serialisable [`Report`] rendered as text, JSON or Markdown.
 
+mod contents;
 mod format;
+pub mod markdown;
+mod numbers;
+mod ordered;
+mod table;
+pub mod text;
 
+pub use contents::*;
 pub use format::Format;
+pub use ordered::{Ordered, round};
+
+/// The JSON contract: the report with two-space indentation and a final newline.
+pub fn json(report: &Report) -> String {
+    let mut s = serde_json::to_string_pretty(report).expect("a report always serialises");
+    s.push('\n');
+    s
+}
+
+/// Renders the report in `format`; `styled` adds terminal colours to text.
+pub fn render(report: &Report, format: Format, styled: bool) -> String {
+    match format {
+        Format::Text => text::render(report, styled),
+        Format::Json => json(report),
+        Format::Markdown => markdown::render(report),
+    }
+}

@@ -1,0 +1,181 @@
+//! The [`Report`]: everything a reader needs, rounded, in the JSON contract's shape.
+//! Every renderer reads only this.
+
+use serde::Serialize;
+
+use super::ordered::Ordered;
+use crate::assess::observations::Stats;
+use crate::assess::outcome::{Governing, Outcome};
+
+/// Version of the JSON contract; bump it on any breaking change.
+pub const SCHEMA: u32 = 1;
+
+/// A whole report (JSON `schema` 1, documented in the README).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    pub schema: u32,
+    /// The scenario's file stem, e.g. `bumerang-synthetic`.
+    pub scenario: String,
+    pub title: String,
+    pub modes: Vec<ModeReport>,
+    pub cases: Vec<CaseReport>,
+    pub checks: Vec<CheckReport>,
+    pub findings: Vec<FindingReport>,
+    pub verdict: VerdictReport,
+}
+
+/// A mode with its modal masses for the shapes as given (Eq. 3 and 13).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeReport {
+    pub name: String,
+    pub frequency_hz: f64,
+    pub damping_ratio: f64,
+    pub modal_mass_kg: f64,
+    pub modal_mass_coupled_kg: f64,
+}
+
+/// One load case result; a sweep gives one per offset.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind")]
+pub enum CaseReport {
+    #[serde(rename = "pedestrian")]
+    Pedestrian(WalkerReport),
+    #[serde(rename = "crowd")]
+    Crowd(CrowdReport),
+}
+
+/// A single walker's crossing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkerReport {
+    /// The load case's name.
+    pub case: String,
+    /// The path offset from G for offset paths and sweeps, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub offset_m: Option<f64>,
+    pub pacing_hz: f64,
+    pub step_length_m: f64,
+    /// The pacing frequency is outside Li et al.'s 1.6–2.4 Hz and the DLF lines were
+    /// extrapolated.
+    pub dlf_extrapolated: bool,
+    pub factors: Vec<FactorReport>,
+    pub results: Vec<MethodReport<f64>>,
+    /// Acceleration time histories for plots; not part of the JSON contract.
+    #[serde(skip)]
+    pub histories: Vec<History>,
+}
+
+/// The multiplication factors of Section 5 for one response section and mode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FactorReport {
+    pub section: String,
+    pub mode: String,
+    /// α_tors (Eq. 18); `null` where undefined.
+    pub alpha_tors: Option<f64>,
+    /// α_pos(H) per point (Eq. 19); empty where undefined.
+    pub alpha_pos: Ordered<f64>,
+    /// Why the factors are undefined (φ_w = 0 at the section), if they are.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub undefined: Option<String>,
+}
+
+/// One method's responses at one section.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodReport<V> {
+    /// `bending`, `coupled` or `factors`.
+    pub method: &'static str,
+    pub section: String,
+    pub points: Ordered<PointReport<V>>,
+    /// Why this method has no values here (factors where φ_w = 0), if it has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub undefined: Option<String>,
+}
+
+/// The metrics at one point, SI units. Walkers give numbers, crowds statistics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointReport<V> {
+    /// Eccentricity from G, m.
+    pub e_m: f64,
+    pub peak_accel: Option<V>,
+    pub rms_accel: Option<V>,
+    pub peak_velocity: Option<V>,
+    pub peak_displacement: Option<V>,
+    /// For the factor method: (factors − coupled) / coupled of the peak acceleration (of its
+    /// mean for crowds), as the paper's Tables 4–6.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_accel_vs_coupled: Option<f64>,
+}
+
+/// An acceleration history at one point for one method (walkers), for plots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct History {
+    pub method: &'static str,
+    pub section: String,
+    pub point: String,
+    /// Sample times, s, and accelerations, m/s².
+    pub time: Vec<f64>,
+    pub accel: Vec<f64>,
+}
+
+/// A crowd case: one entry per density.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrowdReport {
+    pub case: String,
+    pub runs: u32,
+    /// The factors with d = offset of the deck centreline from G (the equivalent arm).
+    pub factors: Vec<FactorReport>,
+    pub densities: Vec<DensityReport>,
+}
+
+/// The Monte Carlo statistics at one density.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DensityReport {
+    pub density_ped_m2: f64,
+    pub n_pedestrians: usize,
+    pub mean_speed_m_s: f64,
+    pub weidmann_speed_m_s: f64,
+    pub mean_pacing_hz: f64,
+    pub results: Vec<MethodReport<Stats>>,
+}
+
+/// A user check's result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckReport {
+    pub name: String,
+    pub outcome: Outcome,
+    /// The statistic for crowd values (`mean` unless written).
+    pub stat: &'static str,
+    pub metric: &'static str,
+    /// `<`, `<=`, `>` or `>=`.
+    pub op: &'static str,
+    pub value: Option<f64>,
+    pub limit: f64,
+    /// The SI unit of value and limit.
+    pub unit: &'static str,
+    pub margin_percent: Option<f64>,
+    pub governing: Option<Governing>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// A design-code rule finding.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FindingReport {
+    pub code: &'static str,
+    pub set: &'static str,
+    pub outcome: Outcome,
+    pub message: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limit: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub governing: Option<Governing>,
+}
+
+/// The verdict and the checks and rule codes that decided it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictReport {
+    /// `pass`, `fail` or `inconclusive`.
+    pub outcome: Outcome,
+    pub reasons: Vec<String>,
+}

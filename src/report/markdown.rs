@@ -1,0 +1,211 @@
+//! The Markdown report: a verdict line and summary tables fit for a CI job summary or a
+//! pull-request comment.
+
+use std::fmt::Write;
+
+use super::contents::*;
+use super::numbers::sig;
+use crate::assess::outcome::Outcome;
+
+const DIGITS: i32 = 3;
+
+fn emoji(outcome: Outcome) -> &'static str {
+    match outcome {
+        Outcome::Pass => "✅",
+        Outcome::Fail => "❌",
+        Outcome::Inconclusive => "❓",
+        Outcome::Info => "ℹ️",
+    }
+}
+
+/// Escapes the characters that would break a table cell.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+pub fn render(report: &Report) -> String {
+    let mut out = String::new();
+    let verdict = &report.verdict;
+    let word = match verdict.outcome {
+        Outcome::Pass => "pass",
+        Outcome::Fail => "fail",
+        Outcome::Inconclusive | Outcome::Info => "inconclusive",
+    };
+    let _ = writeln!(
+        out,
+        "## {} {}: **{word}**\n",
+        emoji(verdict.outcome),
+        cell(&report.title)
+    );
+    if !verdict.reasons.is_empty() {
+        let reasons: Vec<String> = verdict
+            .reasons
+            .iter()
+            .map(|r| format!("`{}`", cell(r)))
+            .collect();
+        let _ = writeln!(out, "Decided by {}.\n", reasons.join(", "));
+    }
+    if !report.checks.is_empty() {
+        out.push_str(
+            "| | check | value | limit | governing | margin |\n|---|---|---:|---:|---|---:|\n",
+        );
+        for c in &report.checks {
+            let value = c
+                .value
+                .map_or("—".into(), |v| format!("{} {}", sig(v, DIGITS), c.unit));
+            let at = match (&c.governing, &c.reason) {
+                (Some(g), _) => g.describe(),
+                (None, Some(reason)) => reason.clone(),
+                (None, None) => String::new(),
+            };
+            let margin = c
+                .margin_percent
+                .map_or(String::new(), |m| format!("{m:.0} %"));
+            let _ = writeln!(
+                out,
+                "| {} | {} | {value} | {} {} {} | {} | {margin} |",
+                emoji(c.outcome),
+                cell(&c.name),
+                cell(c.op),
+                sig(c.limit, DIGITS),
+                c.unit,
+                cell(&at)
+            );
+        }
+        out.push('\n');
+    }
+    if !report.findings.is_empty() {
+        out.push_str("| | rule | finding |\n|---|---|---|\n");
+        for f in &report.findings {
+            let at = f
+                .governing
+                .as_ref()
+                .map_or(String::new(), |g| format!(" ({})", g.describe()));
+            let _ = writeln!(
+                out,
+                "| {} | `{}` | {}{} |",
+                emoji(f.outcome),
+                f.code,
+                cell(&f.message),
+                cell(&at)
+            );
+        }
+        out.push('\n');
+    }
+    out.push_str(&walkers(report));
+    out.push_str(&crowds(report));
+    out
+}
+
+/// One table of peak accelerations per walker, method and point.
+fn walkers(report: &Report) -> String {
+    let mut out = String::new();
+    let rows: Vec<(&WalkerReport, &MethodReport<f64>)> = report
+        .cases
+        .iter()
+        .filter_map(|c| match c {
+            CaseReport::Pedestrian(w) => Some(w),
+            CaseReport::Crowd(_) => None,
+        })
+        .flat_map(|w| w.results.iter().map(move |r| (w, r)))
+        .collect();
+    let Some((_, first)) = rows.first() else {
+        return out;
+    };
+    let points: Vec<&str> = first.points.iter().map(|(p, _)| p).collect();
+    let _ = writeln!(
+        out,
+        "<details><summary>Walkers: peak acceleration [m/s²]</summary>\n"
+    );
+    let _ = writeln!(out, "| case | method | section | {} |", points.join(" | "));
+    let _ = writeln!(out, "|---|---|---|{}", "---:|".repeat(points.len()));
+    for (w, r) in rows {
+        let label = match w.offset_m {
+            Some(d) => format!("{} @ {d:+.2} m", w.case),
+            None => w.case.clone(),
+        };
+        let values: Vec<String> = points
+            .iter()
+            .map(|p| {
+                r.points
+                    .get(p)
+                    .and_then(|x| x.peak_accel)
+                    .map_or("—".into(), |v| sig(v, DIGITS))
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            cell(&label),
+            r.method,
+            cell(&r.section),
+            values.join(" | ")
+        );
+    }
+    out.push_str("\n</details>\n\n");
+    out
+}
+
+/// Per crowd case: mean ± sd of the peak acceleration per density, method and point.
+fn crowds(report: &Report) -> String {
+    let mut out = String::new();
+    for case in &report.cases {
+        let CaseReport::Crowd(crowd) = case else {
+            continue;
+        };
+        let Some(first) = crowd.densities.first() else {
+            continue;
+        };
+        let columns: Vec<(&str, &str, &str)> = first
+            .results
+            .iter()
+            .flat_map(|r| {
+                r.points
+                    .iter()
+                    .map(move |(p, _)| (r.method, r.section.as_str(), p))
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "<details><summary>Crowd {}: mean peak acceleration ± sd [m/s²], {} runs per density</summary>\n",
+            cell(&crowd.case),
+            crowd.runs
+        );
+        let heads: Vec<String> = columns
+            .iter()
+            .map(|(m, s, p)| format!("{m} {s} {p}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "| density [ped/m²] | N | speed (Weidmann) [m/s] | {} |",
+            heads.join(" | ")
+        );
+        let _ = writeln!(out, "|---:|---:|---:|{}", "---:|".repeat(columns.len()));
+        for d in &crowd.densities {
+            let values: Vec<String> = columns
+                .iter()
+                .map(|(m, s, p)| {
+                    d.results
+                        .iter()
+                        .find(|r| r.method == *m && r.section == *s)
+                        .and_then(|r| r.points.get(p))
+                        .and_then(|x| x.peak_accel)
+                        .map_or("—".into(), |st| {
+                            format!("{} ± {}", sig(st.mean, DIGITS), sig(st.sd, 2))
+                        })
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "| {:.2} | {} | {:.2} ({:.2}) | {} |",
+                d.density_ped_m2,
+                d.n_pedestrians,
+                d.mean_speed_m_s,
+                d.weidmann_speed_m_s,
+                values.join(" | ")
+            );
+        }
+        out.push_str("\n</details>\n\n");
+    }
+    out
+}

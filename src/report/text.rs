@@ -1,0 +1,362 @@
+//! The terminal report: aligned tables a person reads at a glance, the checks and rules with
+//! ✓ / ✗ / ? / ℹ, and the verdict with its reasons.
+
+use std::fmt::Write;
+
+use anstyle::{AnsiColor, Style};
+
+use super::contents::*;
+use super::numbers::{percent, sig};
+use super::table::{Align, Table};
+use crate::assess::outcome::Outcome;
+
+/// Significant digits of the response values in tables.
+const DIGITS: i32 = 3;
+
+/// Renders the report; `styled` adds terminal colours (the caller decides from the terminal
+/// and `NO_COLOR`).
+pub fn render(report: &Report, styled: bool) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{} — {}", report.title, case_summary(report));
+    for section in walker_sections(report) {
+        out.push('\n');
+        out.push_str(&walker_table(report, &section));
+    }
+    for case in &report.cases {
+        if let CaseReport::Crowd(crowd) = case {
+            out.push_str(&crowd_tables(crowd));
+        }
+    }
+    out.push_str(&outcomes(report, styled));
+    out
+}
+
+/// `3 walkers, 1 crowd`, counting a sweep once with its offsets.
+fn case_summary(report: &Report) -> String {
+    let mut walkers: Vec<(&str, usize)> = Vec::new();
+    let mut crowds = 0;
+    for case in &report.cases {
+        match case {
+            CaseReport::Pedestrian(w) => match walkers.iter_mut().find(|(n, _)| *n == w.case) {
+                Some((_, k)) => *k += 1,
+                None => walkers.push((&w.case, 1)),
+            },
+            CaseReport::Crowd(_) => crowds += 1,
+        }
+    }
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let mut parts = Vec::new();
+    if !walkers.is_empty() {
+        let offsets: usize = walkers.iter().map(|(_, k)| k).sum();
+        let mut s = plural(walkers.len(), "walker", "walkers");
+        if offsets > walkers.len() {
+            let _ = write!(s, " ({offsets} paths)");
+        }
+        parts.push(s);
+    }
+    if crowds > 0 {
+        parts.push(plural(crowds, "crowd", "crowds"));
+    }
+    if parts.is_empty() {
+        "no load cases".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// The response sections walkers were computed at, in order of appearance.
+fn walker_sections(report: &Report) -> Vec<String> {
+    let mut sections: Vec<String> = Vec::new();
+    for case in &report.cases {
+        if let CaseReport::Pedestrian(w) = case {
+            for r in &w.results {
+                if !sections.contains(&r.section) {
+                    sections.push(r.section.clone());
+                }
+            }
+        }
+    }
+    sections
+}
+
+/// `subject_65` or `subject_65 @ +0.50 m` for sweeps and offset paths.
+fn walker_label(w: &WalkerReport) -> String {
+    match w.offset_m {
+        Some(d) => format!("{} @ {d:+.2} m", w.case),
+        None => w.case.clone(),
+    }
+}
+
+fn walker_table(report: &Report, section: &str) -> String {
+    let walkers = report.cases.iter().filter_map(|c| match c {
+        CaseReport::Pedestrian(w) => Some(w),
+        CaseReport::Crowd(_) => None,
+    });
+    let point_names: Vec<String> = walkers
+        .clone()
+        .flat_map(|w| w.results.iter().filter(|r| r.section == section))
+        .flat_map(|r| r.points.iter().map(|(p, _)| p.to_owned()))
+        .fold(Vec::new(), |mut names, p| {
+            if !names.contains(&p) {
+                names.push(p);
+            }
+            names
+        });
+    let mut columns = vec![
+        ("case".to_string(), Align::Left),
+        ("method".into(), Align::Left),
+    ];
+    columns.extend(point_names.iter().map(|p| (p.clone(), Align::Right)));
+    columns.extend(
+        point_names
+            .iter()
+            .map(|p| (format!("rms {p}"), Align::Right)),
+    );
+    columns.push(("vs coupled".into(), Align::Right));
+    let mut table = Table::new(columns);
+    let mut notes = Vec::new();
+    for w in walkers {
+        let label = walker_label(w);
+        if w.dlf_extrapolated {
+            notes.push(format!(
+                "{label}: pacing {} Hz is outside Li et al.'s 1.6–2.4 Hz; the DLF lines were extrapolated",
+                sig(w.pacing_hz, DIGITS)
+            ));
+        }
+        let coupled = w
+            .results
+            .iter()
+            .find(|r| r.section == section && r.method == "coupled");
+        for (i, r) in w
+            .results
+            .iter()
+            .filter(|r| r.section == section)
+            .enumerate()
+        {
+            let mut cells = vec![
+                if i == 0 { label.clone() } else { String::new() },
+                r.method.to_owned(),
+            ];
+            let value = |p: &str, pick: fn(&PointReport<f64>) -> Option<f64>| {
+                r.points
+                    .get(p)
+                    .and_then(pick)
+                    .map_or("—".into(), |v| sig(v, DIGITS))
+            };
+            cells.extend(point_names.iter().map(|p| value(p, |x| x.peak_accel)));
+            cells.extend(point_names.iter().map(|p| value(p, |x| x.rms_accel)));
+            cells.push(vs_coupled(r, coupled).map_or(String::new(), percent));
+            if let Some(why) = &r.undefined {
+                notes.push(format!("{label}, {} at {section}: {why}", r.method));
+            }
+            table.row(cells);
+        }
+    }
+    let mut out = format!("walkers at {section}: peak and rms acceleration [m/s²]\n");
+    out.push_str(&table.render(0));
+    for note in notes {
+        let _ = writeln!(out, "  note: {note}");
+    }
+    out
+}
+
+/// The factor estimate's difference to coupled at the point where coupled peaks highest, %.
+fn vs_coupled(r: &MethodReport<f64>, coupled: Option<&MethodReport<f64>>) -> Option<f64> {
+    let coupled = coupled?;
+    let (point, _) = coupled
+        .points
+        .iter()
+        .filter_map(|(p, x)| x.peak_accel.map(|v| (p, v)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    r.points
+        .get(point)?
+        .peak_accel_vs_coupled
+        .map(|d| 100.0 * d)
+}
+
+fn crowd_tables(crowd: &CrowdReport) -> String {
+    let mut out = String::new();
+    let Some(first) = crowd.densities.first() else {
+        return out;
+    };
+    let methods: Vec<&'static str> =
+        first
+            .results
+            .iter()
+            .map(|r| r.method)
+            .fold(Vec::new(), |mut m, x| {
+                if !m.contains(&x) {
+                    m.push(x);
+                }
+                m
+            });
+    let places: Vec<(String, String)> = first
+        .results
+        .iter()
+        .flat_map(|r| {
+            r.points
+                .iter()
+                .map(|(p, _)| (r.section.clone(), p.to_owned()))
+        })
+        .fold(Vec::new(), |mut v, x| {
+            if !v.contains(&x) {
+                v.push(x);
+            }
+            v
+        });
+    for (section, point) in places {
+        let mut columns = vec![
+            ("density".to_string(), Align::Right),
+            ("N".into(), Align::Right),
+        ];
+        columns.extend(methods.iter().map(|m| (m.to_string(), Align::Right)));
+        columns.push(("speed (Weidmann)".into(), Align::Right));
+        columns.push(("pacing".into(), Align::Right));
+        let mut table = Table::new(columns);
+        for d in &crowd.densities {
+            let mut cells = vec![
+                format!("{:.2} ped/m²", d.density_ped_m2),
+                d.n_pedestrians.to_string(),
+            ];
+            for m in &methods {
+                let stats = d
+                    .results
+                    .iter()
+                    .find(|r| r.method == *m && r.section == section)
+                    .and_then(|r| r.points.get(&point))
+                    .and_then(|p| p.peak_accel);
+                cells.push(stats.map_or("—".into(), |s| {
+                    format!("{} ± {}", sig(s.mean, DIGITS), sig(s.sd, 2))
+                }));
+            }
+            cells.push(format!(
+                "{:.2} ({:.2}) m/s",
+                d.mean_speed_m_s, d.weidmann_speed_m_s
+            ));
+            cells.push(format!("{:.2} Hz", d.mean_pacing_hz));
+            table.row(cells);
+        }
+        let _ = writeln!(
+            out,
+            "\ncrowd {} at {section} {point}: mean peak acceleration ± sd [m/s²] over {} runs",
+            crowd.case, crowd.runs
+        );
+        out.push_str(&table.render(0));
+    }
+    out
+}
+
+fn symbol(outcome: Outcome, styled: bool) -> String {
+    let (mark, colour) = match outcome {
+        Outcome::Pass => ("✓", AnsiColor::Green),
+        Outcome::Fail => ("✗", AnsiColor::Red),
+        Outcome::Inconclusive => ("?", AnsiColor::Yellow),
+        Outcome::Info => ("ℹ", AnsiColor::Blue),
+    };
+    if styled {
+        let style = Style::new().fg_color(Some(colour.into())).bold();
+        format!("{style}{mark}{style:#}")
+    } else {
+        mark.to_owned()
+    }
+}
+
+/// The checks, the rule findings and the verdict.
+fn outcomes(report: &Report, styled: bool) -> String {
+    let mut out = String::new();
+    if !report.checks.is_empty() {
+        out.push_str("\nchecks\n");
+        let width = report
+            .checks
+            .iter()
+            .map(|c| c.name.chars().count())
+            .max()
+            .unwrap_or(0);
+        for c in &report.checks {
+            let name = format!("{:width$}", c.name);
+            let detail = match (c.value, &c.governing) {
+                (Some(v), Some(g)) => {
+                    let holds = c.outcome == Outcome::Pass;
+                    let op = shown_op(c.op, holds);
+                    let margin = c.margin_percent.map_or(String::new(), |m| {
+                        if m >= 0.0 {
+                            format!("margin {m:.0} %")
+                        } else {
+                            format!("over by {:.0} %", -m)
+                        }
+                    });
+                    format!(
+                        "{} {op} {} {}   {}   {margin}",
+                        sig(v, DIGITS),
+                        sig(c.limit, DIGITS),
+                        c.unit,
+                        g.describe()
+                    )
+                }
+                _ => c.reason.clone().unwrap_or_default(),
+            };
+            let _ = writeln!(
+                out,
+                "  {} {name}   {}",
+                symbol(c.outcome, styled),
+                detail.trim_end()
+            );
+        }
+    }
+    if !report.findings.is_empty() {
+        out.push_str("\nrules\n");
+        let width = report
+            .findings
+            .iter()
+            .map(|f| f.code.len())
+            .max()
+            .unwrap_or(0);
+        for f in &report.findings {
+            let at = f
+                .governing
+                .as_ref()
+                .map_or(String::new(), |g| format!(" ({})", g.describe()));
+            let _ = writeln!(
+                out,
+                "  {} {:width$}   {}{at}",
+                symbol(f.outcome, styled),
+                f.code,
+                f.message
+            );
+        }
+    }
+    let verdict = &report.verdict;
+    let word = match verdict.outcome {
+        Outcome::Pass => "PASS",
+        Outcome::Fail => "FAIL",
+        Outcome::Inconclusive | Outcome::Info => "INCONCLUSIVE",
+    };
+    let word = if styled {
+        let colour = match verdict.outcome {
+            Outcome::Pass => AnsiColor::Green,
+            Outcome::Fail => AnsiColor::Red,
+            _ => AnsiColor::Yellow,
+        };
+        let style = Style::new().fg_color(Some(colour.into())).bold();
+        format!("{style}{word}{style:#}")
+    } else {
+        word.to_owned()
+    };
+    if verdict.reasons.is_empty() {
+        let _ = writeln!(out, "\nverdict: {word}");
+    } else {
+        let _ = writeln!(out, "\nverdict: {word} ({})", verdict.reasons.join("; "));
+    }
+    out
+}
+
+/// The comparison as it turned out: `<` when `value < limit` held, `≥` when it did not.
+fn shown_op(op: &str, holds: bool) -> &'static str {
+    match (op, holds) {
+        ("<", true) | (">=", false) => "<",
+        ("<=", true) | (">", false) => "≤",
+        (">", true) | ("<=", false) => ">",
+        _ => "≥",
+    }
+}
