@@ -1,6 +1,7 @@
 //! Built-in design-code rules (EN 1990, Sétra, HIVOSS), in ruff's shape: one rule per file
 //! with its explanation beside it, one [`registry`], selection resolved once by [`selection`].
 
+pub mod docs;
 pub mod en1990;
 pub mod hivoss;
 pub mod registry;

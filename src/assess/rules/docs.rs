@@ -1,0 +1,148 @@
+//! What `fbs rules` and `fbs explain CODE` print: the registry as a table, one rule's
+//! explanation with its clause, limits and source, and both as JSON.
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use super::registry::{self, RuleInfo, Status};
+
+/// A rule as `fbs explain --format json` and `fbs rules --format json` give it.
+#[derive(Debug, Serialize)]
+pub struct RuleDoc {
+    pub code: &'static str,
+    pub set: &'static str,
+    pub summary: &'static str,
+    pub status: Status,
+    pub clause: &'static str,
+    pub limits: &'static str,
+    pub source: &'static str,
+    pub explanation: &'static str,
+}
+
+impl From<&RuleInfo> for RuleDoc {
+    fn from(r: &RuleInfo) -> RuleDoc {
+        RuleDoc {
+            code: r.code,
+            set: r.set,
+            summary: r.summary,
+            status: r.status,
+            clause: r.clause,
+            limits: r.limits,
+            source: r.source,
+            explanation: r.explanation,
+        }
+    }
+}
+
+fn status_word(status: Status) -> &'static str {
+    match status {
+        Status::Stable => "stable",
+        Status::Unverified => "unverified",
+    }
+}
+
+/// Every rule: code, set, status, summary; then the sets with their options.
+pub fn table() -> String {
+    let code_w = registry::RULES
+        .iter()
+        .map(|r| r.code.len())
+        .max()
+        .unwrap_or(4);
+    let mut out = format!(
+        "{:code_w$}  {:7}  {:10}  summary\n",
+        "code", "set", "status"
+    );
+    for r in registry::RULES {
+        let _ = writeln!(
+            out,
+            "{:code_w$}  {:7}  {:10}  {}",
+            r.code,
+            r.set,
+            status_word(r.status),
+            r.summary
+        );
+    }
+    out.push_str("\nsets\n");
+    for s in registry::SETS {
+        let options: Vec<String> = s
+            .options
+            .iter()
+            .map(|o| format!("{} {}", o.key, o.values.join("|")))
+            .collect();
+        let options = if options.is_empty() {
+            String::new()
+        } else {
+            format!(" {{ {} }}", options.join("  "))
+        };
+        let _ = writeln!(out, "  {}{options}: {}", s.name, s.document);
+    }
+    out.push_str("\nunverified rules run only when selected by their full code; `fbs explain CODE` tells more\n");
+    out
+}
+
+/// The registry as JSON.
+pub fn table_json() -> String {
+    let docs: Vec<RuleDoc> = registry::RULES.iter().map(RuleDoc::from).collect();
+    let mut s = serde_json::to_string_pretty(&docs).expect("rule docs serialise");
+    s.push('\n');
+    s
+}
+
+/// One rule explained for a terminal.
+pub fn explain(rule: &RuleInfo) -> String {
+    let mut out = format!("{} — {}\n", rule.code, rule.summary);
+    let _ = writeln!(out, "set:     {} ({})", rule.set, status_word(rule.status));
+    let _ = writeln!(out, "clause:  {}", rule.clause);
+    let _ = writeln!(out, "limits:  {}", rule.limits);
+    let _ = writeln!(out, "source:  {}\n", rule.source);
+    out.push_str(rule.explanation.trim_end());
+    out.push('\n');
+    out
+}
+
+/// One rule as JSON.
+pub fn explain_json(rule: &RuleInfo) -> String {
+    let mut s = serde_json::to_string_pretty(&RuleDoc::from(rule)).expect("rule docs serialise");
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_rule_has_an_explanation_with_its_source() {
+        for r in registry::RULES {
+            let text = explain(r);
+            assert!(text.starts_with(r.code), "{text}");
+            assert!(
+                r.explanation.contains("## Source"),
+                "{} explains no source",
+                r.code
+            );
+            assert!(!r.clause.is_empty() && !r.limits.is_empty() && !r.source.is_empty());
+            if r.status == Status::Unverified {
+                assert!(
+                    r.explanation.contains("nverified"),
+                    "{} must say it is unverified",
+                    r.code
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_table_lists_every_rule_and_set() {
+        let t = table();
+        for r in registry::RULES {
+            assert!(t.contains(r.code));
+        }
+        for s in registry::SETS {
+            assert!(t.contains(s.name));
+        }
+        let json: serde_json::Value = serde_json::from_str(&table_json()).unwrap();
+        assert_eq!(json.as_array().unwrap().len(), registry::RULES.len());
+    }
+}
