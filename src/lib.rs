@@ -10,9 +10,12 @@
 //! The code is a pipeline; each stage is a module whose output is the next one's input:
 //!
 //! 1. [`model`]: the checked scenario in SI units, [`model::Checked`]`<`[`model::Scenario`]`>`.
-//! 2. [`solve`]: load models, modal integration and the frameworks.
-//! 3. [`assess`]: user checks and design-code rules.
+//! 2. [`plan::plan`]: load cases → independent [`plan::Job`]s.
+//! 3. [`solve::run`]: jobs → [`solve::JobResult`]s (load models, modal integration, the
+//!    bending / coupled / factor frameworks).
+//! 4. [`assess`]: user checks and design-code rules.
 
 pub mod assess;
 pub mod model;
+pub mod plan;
 pub mod solve;

@@ -1,3 +1,134 @@
-//! The solvers: load models, modal integration, the bending / coupled / factor frameworks.
+//! The solvers: load models, walk geometry, modal forces and integration, and the bending /
+//! coupled / factor frameworks. [`run`] executes the jobs of [`crate::plan::plan`].
+//!
+//! The path from footfalls to results is public so that other excitations (crowds) reuse it:
+//! a `Vec<`[`load::Footfall`]`>` → [`grid::TimeGrid`] → [`frameworks::analyse`].
 
+pub mod frameworks;
+pub mod grid;
 pub mod load;
+pub mod metrics;
+pub mod modal;
+pub mod sdof;
+pub mod walk;
+
+#[cfg(test)]
+mod testing;
+#[cfg(test)]
+mod tests;
+
+use rayon::prelude::*;
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::model::{Checked, LoadCase, Scenario};
+use crate::plan::{Job, WalkerJob};
+use frameworks::Analysed;
+use grid::TimeGrid;
+use load::footfall::Dlf;
+use walk::WalkPath;
+
+/// A job that could not produce a trustworthy result.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// A modal response overflowed or became NaN (only absurd inputs can do that).
+    #[error("the response of mode `{mode}` is not finite")]
+    NonFinite { mode: String },
+    /// An error in the job of a load case.
+    #[error("load case `{case}`: {source}")]
+    Case {
+        case: String,
+        #[source]
+        source: Box<SolveError>,
+    },
+}
+
+/// What one job produced, in the order of the jobs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum JobResult {
+    /// A `pedestrian` load case (`kind: "pedestrian"`).
+    #[serde(rename = "pedestrian")]
+    Walker(WalkerResult),
+}
+
+/// One walker's crossing and its response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkerResult {
+    /// Index into `Scenario::cases`.
+    pub case: usize,
+    /// The load case's name.
+    pub name: String,
+    /// The path offset of this job when the case is a sweep, m.
+    pub offset: Option<f64>,
+    /// The path walked.
+    pub path: WalkPath,
+    /// Pacing frequency f_s, Hz (Eq. 5 or as given).
+    pub pacing: f64,
+    /// Step length l_s = v_s / f_s, m.
+    pub step_length: f64,
+    /// Step period T, s.
+    pub period: f64,
+    /// Contact time T_c, s.
+    pub contact: f64,
+    /// DLF_1 … DLF_5 and whether Table 1 was extrapolated.
+    pub dlf: Dlf,
+    /// Number of footfalls on the deck.
+    pub footfalls: usize,
+    /// Record length, s.
+    pub duration: f64,
+    pub analysed: Analysed,
+}
+
+/// Executes `jobs` in parallel (rayon) and returns their results in job order, which are
+/// byte-identical whatever the number of threads: each job is pure and sequential inside.
+/// The first failing job, in job order, gives the error.
+pub fn run(scenario: &Checked<Scenario>, jobs: &[Job]) -> Result<Vec<JobResult>, SolveError> {
+    let results: Vec<Result<JobResult, SolveError>> =
+        jobs.par_iter().map(|job| run_job(scenario, job)).collect();
+    results.into_iter().collect()
+}
+
+/// Executes one job.
+pub fn run_job(scenario: &Checked<Scenario>, job: &Job) -> Result<JobResult, SolveError> {
+    match job {
+        Job::Walker(job) => run_walker(scenario, job).map(JobResult::Walker),
+    }
+}
+
+fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, SolveError> {
+    let LoadCase::Pedestrian(walker) = &scenario.cases[job.case] else {
+        unreachable!("the planner makes walker jobs of pedestrian cases only")
+    };
+    let deck = &scenario.deck;
+    let walk = walk::walk(deck, walker, &job.path);
+    let step = frameworks::max_step(&scenario.analysis, &scenario.modes);
+    let grid = TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, step);
+    let arm = |section: usize| job.path.lateral(deck, deck.sections[section].station);
+    let analysed = frameworks::analyse(
+        deck,
+        &scenario.modes,
+        &scenario.analysis,
+        &walk.footfalls,
+        &grid,
+        arm,
+    )
+    .map_err(|e| SolveError::Case {
+        case: walker.name.clone(),
+        source: Box::new(e),
+    })?;
+    Ok(WalkerResult {
+        case: job.case,
+        name: walker.name.clone(),
+        offset: job.offset,
+        path: job.path,
+        pacing: walk.gait.pacing,
+        step_length: walk.step_length,
+        period: walk.gait.period,
+        contact: walk.gait.contact,
+        dlf: walk.gait.dlf,
+        footfalls: walk.footfalls.len(),
+        duration: walk.duration,
+        analysed,
+    })
+}

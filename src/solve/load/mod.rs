@@ -1,5 +1,6 @@
 //! Pedestrian load models: pacing from speed and the single-footfall force.
 
+pub mod footfall;
 pub mod pacing;
 
 /// One footfall: a heel strike at `time` whose Li et al. (2010) force (Eq. 4) acts for the

@@ -1,0 +1,571 @@
+//! The three frameworks of the reference paper, from footfalls to metrics at response points:
+//!
+//! - **bending** (Section 2.1): each mode's q_j from P_j / M_j (Eq. 3, 7); a_H = Σ_j φ_w,j(z) q̈_j,
+//!   the same at every point H of section z. A mode with φ_w ≡ 0 (pure torsion) contributes
+//!   nothing here.
+//! - **coupled** (Section 2.2): Q_j from R_j / M*_j (Eq. 12–15);
+//!   a_H = Σ_j (φ_w,j(z) + φ_θ,j(z) e_H) Q̈_j (Eq. 16–17).
+//! - **factors** (Section 5): a_H = Σ_j α_tors,j · α_pos,j(H) · φ_w,j(z) q̈_j with α_tors
+//!   (Eq. 18, d the walker's moment arm at the section) and α_pos (Eq. 19). For one mode its
+//!   metrics are α_tors · |α_pos(H)| times the bending ones at G; with several modes each
+//!   mode's bending history is scaled by its own factors and the histories are summed. Where
+//!   φ_w,j(z) = 0 the factors of mode j are undefined and the mode is left out, with the reason.
+//!
+//! Modes superpose in time: histories are summed, never peaks.
+//!
+//! Accuracy: the oscillators are exact for a force linear between nodes, and peaks are found
+//! between nodes (see [`crate::solve::metrics`]). What remains is the linear interpolation of
+//! the footfall force, which attenuates a response component at ω by about (ωh)²/12;
+//! [`max_step`] caps the step so that this stays below [`FORCE_INTERPOLATION_TOLERANCE`]
+//! for the highest mode (the default 5 ms already does so up to 5.2 Hz).
+
+use serde::Serialize;
+
+use crate::model::{Analysis, Deck, Method, Mode};
+use crate::solve::SolveError;
+use crate::solve::grid::TimeGrid;
+use crate::solve::load::Footfall;
+use crate::solve::metrics::{self, Metrics};
+use crate::solve::modal::{Frameworks, modal_forces};
+use crate::solve::sdof::{ModalResponse, Oscillator, StepCache, integrate};
+
+/// Largest relative error (ωh)²/12 allowed for the linear interpolation of the force at the
+/// highest mode's frequency.
+pub const FORCE_INTERPOLATION_TOLERANCE: f64 = 1e-3;
+
+/// |φ_w,j(z)| at or below this fraction of max |φ_w,j| is a node of the mode: its factors are
+/// undefined there.
+const NODE_FRACTION: f64 = 1e-9;
+
+/// The largest integration step: the analysis time step, shortened when needed so that
+/// (ω_max h)²/12 ≤ [`FORCE_INTERPOLATION_TOLERANCE`].
+pub fn max_step(analysis: &Analysis, modes: &[Mode]) -> f64 {
+    let omega = modes.iter().map(Mode::omega).fold(0.0, f64::max);
+    let accurate = (12.0 * FORCE_INTERPOLATION_TOLERANCE).sqrt() / omega;
+    analysis.time_step.min(accurate)
+}
+
+/// Why a mode's multiplication factors, or its bending response, do not exist.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Undefined {
+    /// φ_w ≡ 0: a pure torsion mode, which the bending framework cannot see.
+    PureTorsion,
+    /// φ_w = 0 at the response section (a node of the mode), so φ_θ/φ_w has no value there.
+    NodeAtSection,
+}
+
+impl Undefined {
+    /// The plain-words reason, for reports.
+    pub fn message(self) -> &'static str {
+        match self {
+            Undefined::PureTorsion => {
+                "pure torsion mode (φ_w ≡ 0): invisible to the bending framework, factors undefined"
+            }
+            Undefined::NodeAtSection => {
+                "φ_w = 0 at the response section: the factors (Eq. 18–19) are undefined there"
+            }
+        }
+    }
+}
+
+/// A multiplication factor, or why it has no value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Factor {
+    Value(f64),
+    Undefined { undefined: Undefined },
+}
+
+impl Factor {
+    pub fn value(self) -> Option<f64> {
+        match self {
+            Factor::Value(v) => Some(v),
+            Factor::Undefined { .. } => None,
+        }
+    }
+}
+
+/// One mode's factors at one response section (Section 5).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeFactors {
+    /// Index into `Scenario::modes`.
+    pub mode: usize,
+    /// α_tors (Eq. 18) = (1 + φ_θ,z/φ_w,z · d) / (1 + φ_θᵀM_θφ_θ / φ_wᵀM_wφ_w).
+    pub alpha_tors: Factor,
+    /// α_pos(H) (Eq. 19) = 1 + φ_θ,z/φ_w,z · e_H, per point of the response, in its order.
+    pub alpha_pos: Vec<Factor>,
+}
+
+/// The factors of every mode at one response section.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SectionFactors {
+    /// Index into `Analysis::responses`.
+    pub response: usize,
+    /// Index into `Deck::sections`.
+    pub section: usize,
+    /// The moment arm d used in Eq. (18), m.
+    pub arm: f64,
+    pub modes: Vec<ModeFactors>,
+}
+
+/// A mode that a method leaves out at a section, and why.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Exclusion {
+    /// Index into `Scenario::modes`.
+    pub mode: usize,
+    pub reason: Undefined,
+}
+
+/// One method's results at the points of one response section.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodResult {
+    #[serde(serialize_with = "method_keyword")]
+    pub method: Method,
+    /// Index into `Analysis::responses`.
+    pub response: usize,
+    /// Index into `Deck::sections`.
+    pub section: usize,
+    /// Modes this method leaves out here (bending: pure torsion; factors: undefined factors).
+    pub excluded: Vec<Exclusion>,
+    /// One per point of the response, in its order.
+    pub points: Vec<PointResult>,
+}
+
+fn method_keyword<S: serde::Serializer>(method: &Method, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(method.keyword())
+}
+
+/// One method's response at one point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointResult {
+    /// The point's name (`A`, `G`, `C`, a named offset or a `point`).
+    pub name: String,
+    /// Eccentricity e from G, m.
+    pub e: f64,
+    /// The four metrics; `None` only for the factor method where every mode is excluded, so
+    /// that it has no estimate at all (see [`MethodResult::excluded`]).
+    pub metrics: Option<Metrics>,
+    /// Factor method only, when the coupled one ran too: (factors − coupled) / coupled per
+    /// metric, as in the paper's Tables 4–6 (`None` where coupled is 0).
+    pub vs_coupled: Option<Metrics<Option<f64>>>,
+    /// The point's acceleration history is Σ_j `weights[j]` × the modal acceleration of mode j
+    /// in [`Histories`] (the coupled ones for the coupled method, the bending ones otherwise).
+    pub weights: Vec<f64>,
+}
+
+/// Modal acceleration histories on the solver grid, from which every point's history follows
+/// by [`PointResult::weights`] (see [`Analysed::accel_history`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Histories {
+    /// Node times, s.
+    pub times: Vec<f64>,
+    /// q̈_j per mode (`None` for pure torsion modes or when no method needs them), m/s² per unit q.
+    pub bending: Vec<Option<Vec<f64>>>,
+    /// Q̈_j per mode (`None` when the coupled method did not run).
+    pub coupled: Vec<Option<Vec<f64>>>,
+}
+
+/// Everything the frameworks produce for one excitation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysed {
+    /// The largest integration step used, s.
+    pub max_step: f64,
+    /// Multiplication factors per response section (present whenever `factors` ran).
+    pub factors: Vec<SectionFactors>,
+    /// Per response section, per method in the analysis's order.
+    pub results: Vec<MethodResult>,
+    pub histories: Histories,
+}
+
+impl Analysed {
+    /// The acceleration history of a point, m/s², on [`Histories::times`].
+    pub fn accel_history(&self, result: &MethodResult, point: &PointResult) -> Vec<f64> {
+        let modal = match result.method {
+            Method::Coupled => &self.histories.coupled,
+            Method::Bending | Method::Factors => &self.histories.bending,
+        };
+        let mut out = vec![0.0; self.histories.times.len()];
+        for (w, history) in point.weights.iter().zip(modal) {
+            if let (Some(a), true) = (history, *w != 0.0) {
+                for (o, x) in out.iter_mut().zip(a) {
+                    *o += w * x;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Runs the methods of `analysis` for the footfalls on `grid`. `arm(section)` is the moment
+/// arm d of Eq. (18) at a response section (a walker's path position there; for crowds the
+/// centreline's offset from G).
+pub fn analyse(
+    deck: &Deck,
+    modes: &[Mode],
+    analysis: &Analysis,
+    footfalls: &[Footfall],
+    grid: &TimeGrid,
+    arm: impl Fn(usize) -> f64,
+) -> Result<Analysed, SolveError> {
+    let runs = |m: Method| analysis.methods.contains(&m);
+    let which = Frameworks {
+        bending: runs(Method::Bending) || runs(Method::Factors),
+        coupled: runs(Method::Coupled),
+    };
+    let forces = modal_forces(deck, modes, footfalls, grid, which);
+    let mut cache = StepCache::default();
+    let mut respond =
+        |forces: Vec<Option<Vec<f64>>>| -> Result<Vec<Option<ModalResponse>>, SolveError> {
+            forces
+                .into_iter()
+                .zip(modes)
+                .map(|(force, mode)| {
+                    force
+                        .map(|force| {
+                            let osc = Oscillator {
+                                omega: mode.omega(),
+                                damping: mode.damping,
+                            };
+                            let r = integrate(osc, grid, force, &mut cache);
+                            if r.is_finite() {
+                                Ok(r)
+                            } else {
+                                Err(SolveError::NonFinite {
+                                    mode: mode.name.clone(),
+                                })
+                            }
+                        })
+                        .transpose()
+                })
+                .collect()
+        };
+    let bending = respond(forces.bending)?;
+    let coupled = respond(forces.coupled)?;
+
+    let times = &grid.times;
+    let mut modal_metrics = ModalMetrics::new(modes.len());
+    let mut scratch = Combined::default();
+    let mut factors = Vec::new();
+    let mut results = Vec::new();
+    for (r, response) in analysis.responses.iter().enumerate() {
+        let z = response.section;
+        let section_factors = SectionFactors {
+            response: r,
+            section: z,
+            arm: arm(z),
+            modes: modes
+                .iter()
+                .enumerate()
+                .map(|(j, mode)| mode_factors(deck, j, mode, z, arm(z), response))
+                .collect(),
+        };
+        let mut coupled_metrics: Option<Vec<Metrics>> = None;
+        for &method in &analysis.methods {
+            let (histories, excluded, weights) = match method {
+                Method::Bending => {
+                    let excluded =
+                        excluded(modes, |j| bending[j].is_none(), Undefined::PureTorsion);
+                    let w: Vec<f64> = modes.iter().map(|m| m.phi_w[z]).collect();
+                    (&bending, excluded, vec![w; response.points.len()])
+                }
+                Method::Coupled => {
+                    let w = response
+                        .points
+                        .iter()
+                        .map(|p| {
+                            modes
+                                .iter()
+                                .map(|m| m.phi_w[z] + m.phi_theta[z] * p.e)
+                                .collect()
+                        })
+                        .collect();
+                    (&coupled, Vec::new(), w)
+                }
+                Method::Factors => {
+                    let excluded = section_factors
+                        .modes
+                        .iter()
+                        .filter_map(|f| match f.alpha_tors {
+                            Factor::Undefined { undefined } => Some(Exclusion {
+                                mode: f.mode,
+                                reason: undefined,
+                            }),
+                            Factor::Value(_) => None,
+                        })
+                        .collect();
+                    let w = (0..response.points.len())
+                        .map(|p| {
+                            section_factors
+                                .modes
+                                .iter()
+                                .zip(modes)
+                                .map(|(f, m)| match (f.alpha_tors, f.alpha_pos[p]) {
+                                    (Factor::Value(t), Factor::Value(pos)) => t * pos * m.phi_w[z],
+                                    _ => 0.0,
+                                })
+                                .collect()
+                        })
+                        .collect();
+                    (&bending, excluded, w)
+                }
+            };
+            let framework = usize::from(method == Method::Coupled);
+            let all_excluded = method == Method::Factors && excluded.len() == modes.len();
+            // Points with the same weights (every point of the bending method) share metrics.
+            let mut last: Option<(Vec<f64>, Metrics)> = None;
+            let points: Vec<PointResult> = response
+                .points
+                .iter()
+                .zip(weights)
+                .map(|(point, weights)| {
+                    let metrics = (!all_excluded).then(|| match &last {
+                        Some((w, m)) if *w == weights => *m,
+                        _ => {
+                            let m = modal_metrics.of(
+                                times,
+                                framework,
+                                histories,
+                                &weights,
+                                &mut scratch,
+                            );
+                            last = Some((weights.clone(), m));
+                            m
+                        }
+                    });
+                    PointResult {
+                        name: point.name.clone(),
+                        e: point.e,
+                        metrics,
+                        vs_coupled: None,
+                        weights,
+                    }
+                })
+                .collect();
+            if method == Method::Coupled {
+                coupled_metrics = Some(points.iter().filter_map(|p| p.metrics).collect());
+            }
+            results.push(MethodResult {
+                method,
+                response: r,
+                section: z,
+                excluded,
+                points,
+            });
+        }
+        // Factors beside coupled, as in the paper's Tables 4–6.
+        if let Some(reference) = coupled_metrics {
+            let first = results.len() - analysis.methods.len();
+            for result in &mut results[first..] {
+                if result.method == Method::Factors {
+                    for (point, reference) in result.points.iter_mut().zip(&reference) {
+                        point.vs_coupled = point.metrics.map(|m| m.relative_to(*reference));
+                    }
+                }
+            }
+        }
+        if runs(Method::Factors) {
+            factors.push(section_factors);
+        }
+    }
+
+    let keep = |responses: Vec<Option<ModalResponse>>| {
+        responses.into_iter().map(|r| r.map(|r| r.a)).collect()
+    };
+    Ok(Analysed {
+        max_step: grid.max_step(),
+        factors,
+        results,
+        histories: Histories {
+            times: grid.times.clone(),
+            bending: keep(bending),
+            coupled: keep(coupled),
+        },
+    })
+}
+
+/// The modes for which `missing(j)` holds, excluded for `reason`.
+fn excluded(modes: &[Mode], missing: impl Fn(usize) -> bool, reason: Undefined) -> Vec<Exclusion> {
+    (0..modes.len())
+        .filter(|&j| missing(j))
+        .map(|mode| Exclusion { mode, reason })
+        .collect()
+}
+
+/// α_tors (Eq. 18) and α_pos per point (Eq. 19) of `mode` at section `z`.
+fn mode_factors(
+    deck: &Deck,
+    j: usize,
+    mode: &Mode,
+    z: usize,
+    arm: f64,
+    response: &crate::model::Response,
+) -> ModeFactors {
+    let scale = mode.phi_w.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    let undefined = if scale == 0.0 {
+        Some(Undefined::PureTorsion)
+    } else if mode.phi_w[z].abs() <= NODE_FRACTION * scale {
+        Some(Undefined::NodeAtSection)
+    } else {
+        None
+    };
+    if let Some(undefined) = undefined {
+        let factor = Factor::Undefined { undefined };
+        return ModeFactors {
+            mode: j,
+            alpha_tors: factor,
+            alpha_pos: vec![factor; response.points.len()],
+        };
+    }
+    let ratio = mode.phi_theta[z] / mode.phi_w[z];
+    let mass_ratio = mode.rotational_modal_mass(deck) / mode.modal_mass(deck);
+    ModeFactors {
+        mode: j,
+        alpha_tors: Factor::Value((1.0 + ratio * arm) / (1.0 + mass_ratio)),
+        alpha_pos: response
+            .points
+            .iter()
+            .map(|p| Factor::Value(1.0 + ratio * p.e))
+            .collect(),
+    }
+}
+
+/// A history's values at the nodes and its exact one-sided derivatives (see [`metrics::peak`]).
+trait History {
+    fn q(&self) -> &[f64];
+    fn v(&self) -> &[f64];
+    fn a(&self) -> &[f64];
+    fn jerk_after(&self, times: &[f64], n: usize) -> f64;
+    fn jerk_before(&self, times: &[f64], n: usize) -> f64;
+
+    fn metrics(&self, times: &[f64]) -> Metrics {
+        let (q, v, a) = (self.q(), self.v(), self.a());
+        Metrics {
+            peak_accel: metrics::peak(
+                times,
+                a,
+                |n| self.jerk_after(times, n),
+                |n| self.jerk_before(times, n),
+            ),
+            rms_accel: metrics::max_trailing_rms(times, a),
+            peak_velocity: metrics::peak(times, v, |n| a[n], |n| a[n + 1]),
+            peak_displacement: metrics::peak(times, q, |n| v[n], |n| v[n + 1]),
+        }
+    }
+}
+
+impl History for ModalResponse {
+    fn q(&self) -> &[f64] {
+        &self.q
+    }
+    fn v(&self) -> &[f64] {
+        &self.v
+    }
+    fn a(&self) -> &[f64] {
+        &self.a
+    }
+    fn jerk_after(&self, times: &[f64], n: usize) -> f64 {
+        ModalResponse::jerk_after(self, times, n)
+    }
+    fn jerk_before(&self, times: &[f64], n: usize) -> f64 {
+        ModalResponse::jerk_before(self, times, n)
+    }
+}
+
+/// A weighted sum of modal responses, materialised in reusable buffers.
+#[derive(Debug, Default)]
+struct Combined {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+/// [`Combined`] together with the terms it sums, for the derivatives.
+struct Sum<'a> {
+    buffers: &'a Combined,
+    terms: &'a [(f64, &'a ModalResponse)],
+}
+
+impl History for Sum<'_> {
+    fn q(&self) -> &[f64] {
+        &self.buffers.q
+    }
+    fn v(&self) -> &[f64] {
+        &self.buffers.v
+    }
+    fn a(&self) -> &[f64] {
+        &self.buffers.a
+    }
+    fn jerk_after(&self, times: &[f64], n: usize) -> f64 {
+        self.terms
+            .iter()
+            .map(|(w, r)| w * r.jerk_after(times, n))
+            .sum()
+    }
+    fn jerk_before(&self, times: &[f64], n: usize) -> f64 {
+        self.terms
+            .iter()
+            .map(|(w, r)| w * r.jerk_before(times, n))
+            .sum()
+    }
+}
+
+/// Metrics of weighted sums of modal responses. A sum of one mode is that mode's metrics
+/// scaled by |weight|, computed once per mode and framework: with one mode, every point of
+/// every method costs nothing beyond the two modal histories.
+struct ModalMetrics {
+    /// Per framework (bending, coupled), per mode.
+    single: [Vec<Option<Metrics>>; 2],
+}
+
+impl ModalMetrics {
+    fn new(modes: usize) -> Self {
+        ModalMetrics {
+            single: [vec![None; modes], vec![None; modes]],
+        }
+    }
+
+    fn of(
+        &mut self,
+        times: &[f64],
+        framework: usize,
+        responses: &[Option<ModalResponse>],
+        weights: &[f64],
+        scratch: &mut Combined,
+    ) -> Metrics {
+        let terms: Vec<(usize, f64)> = weights
+            .iter()
+            .enumerate()
+            .filter(|&(j, &w)| w != 0.0 && responses[j].is_some())
+            .map(|(j, &w)| (j, w))
+            .collect();
+        let response = |j: usize| responses[j].as_ref().expect("terms have responses");
+        match terms.as_slice() {
+            [] => Metrics::default(),
+            &[(j, w)] => self.single[framework][j]
+                .get_or_insert_with(|| response(j).metrics(times))
+                .scaled(w.abs()),
+            terms => {
+                let terms: Vec<(f64, &ModalResponse)> =
+                    terms.iter().map(|&(j, w)| (w, response(j))).collect();
+                let n = times.len();
+                for buffer in [&mut scratch.q, &mut scratch.v, &mut scratch.a] {
+                    buffer.clear();
+                    buffer.resize(n, 0.0);
+                }
+                for (w, r) in &terms {
+                    for k in 0..n {
+                        scratch.q[k] += w * r.q[k];
+                        scratch.v[k] += w * r.v[k];
+                        scratch.a[k] += w * r.a[k];
+                    }
+                }
+                Sum {
+                    buffers: scratch,
+                    terms: &terms,
+                }
+                .metrics(times)
+            }
+        }
+    }
+}

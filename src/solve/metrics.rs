@@ -1,0 +1,251 @@
+//! Response metrics of one history (the specification's "Checks"): peak |a|, the largest
+//! trailing 1 s RMS of a (full windows only), peak |v| and peak |w|.
+//!
+//! Peaks are of the continuous response, not just of its samples. Within a step the exact
+//! response to a linear force is a damped sinusoid plus a linear term, known at both ends
+//! together with its exact one-sided derivative, so a cubic Hermite through the two ends
+//! finds the crest between nodes with an error of about (ωh)⁴/384 of the amplitude (3e-7 at
+//! 3.38 Hz and 5 ms). Sampling alone would miss up to 1 − cos(ωh/2) ≈ (ωh)²/8 (0.14 % there).
+
+use serde::Serialize;
+
+/// The four metrics of a response point, in SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Metrics<T = f64> {
+    /// max over the record of |a(t)|, m/s².
+    pub peak_accel: T,
+    /// max over t of the trailing 1 s RMS of a(t), full windows only, m/s².
+    pub rms_accel: T,
+    /// max over the record of |v(t)|, m/s.
+    pub peak_velocity: T,
+    /// max over the record of |w(t)|, m.
+    pub peak_displacement: T,
+}
+
+impl Metrics {
+    /// Every metric multiplied by `factor` ≥ 0 (they are all positively homogeneous).
+    pub fn scaled(self, factor: f64) -> Metrics {
+        Metrics {
+            peak_accel: factor * self.peak_accel,
+            rms_accel: factor * self.rms_accel,
+            peak_velocity: factor * self.peak_velocity,
+            peak_displacement: factor * self.peak_displacement,
+        }
+    }
+
+    /// (self − reference) / reference per metric; `None` where the reference is 0.
+    pub fn relative_to(self, reference: Metrics) -> Metrics<Option<f64>> {
+        let rel = |x: f64, r: f64| (r != 0.0).then(|| (x - r) / r);
+        Metrics {
+            peak_accel: rel(self.peak_accel, reference.peak_accel),
+            rms_accel: rel(self.rms_accel, reference.rms_accel),
+            peak_velocity: rel(self.peak_velocity, reference.peak_velocity),
+            peak_displacement: rel(self.peak_displacement, reference.peak_displacement),
+        }
+    }
+
+    /// Whether every metric is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.peak_accel,
+            self.rms_accel,
+            self.peak_velocity,
+            self.peak_displacement,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+}
+
+/// Length of the RMS window, s.
+pub const RMS_WINDOW: f64 = 1.0;
+
+/// Samples within this fraction of the largest one are refined between nodes. A crest whose
+/// samples all fall below it cannot hide a peak above the largest sample while
+/// (ωh)²/8 < 5 %, i.e. ωh < 0.63: any mode below 20 Hz at the default 5 ms step.
+const REFINE_BAND: f64 = 0.05;
+
+/// max |x(t)| of a history known at the nodes `times` with its exact one-sided derivatives:
+/// `slope_after(n)` just after node n and `slope_before(n)` just before node n + 1 (both for
+/// step n). The samples give a lower bound; steps near the largest samples are refined with
+/// a cubic Hermite.
+pub fn peak(
+    times: &[f64],
+    x: &[f64],
+    slope_after: impl Fn(usize) -> f64,
+    slope_before: impl Fn(usize) -> f64,
+) -> f64 {
+    let sampled = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let band = sampled * (1.0 - REFINE_BAND);
+    let mut best = sampled;
+    for n in 0..x.len().saturating_sub(1) {
+        if x[n].abs() < band && x[n + 1].abs() < band {
+            continue;
+        }
+        let h = times[n + 1] - times[n];
+        let inside = hermite_extremum(x[n], x[n + 1], h * slope_after(n), h * slope_before(n));
+        best = best.max(inside);
+    }
+    best
+}
+
+/// The largest |p(s)| over 0 < s < 1 at the interior stationary points of the cubic Hermite
+/// p with p(0) = x0, p(1) = x1, p'(0) = d0, p'(1) = d1 (0 when it has none).
+fn hermite_extremum(x0: f64, x1: f64, d0: f64, d1: f64) -> f64 {
+    // p(s) = x0 + d0 s + c2 s² + c3 s³.
+    let c2 = 3.0 * (x1 - x0) - 2.0 * d0 - d1;
+    let c3 = 2.0 * (x0 - x1) + d0 + d1;
+    let p = |s: f64| x0 + s * (d0 + s * (c2 + s * c3));
+    // p'(s) = d0 + 2 c2 s + 3 c3 s².
+    let (qa, qb, qc) = (3.0 * c3, 2.0 * c2, d0);
+    let mut best = 0.0f64;
+    let mut consider = |s: f64| {
+        if s > 0.0 && s < 1.0 {
+            best = best.max(p(s).abs());
+        }
+    };
+    if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
+        if qb != 0.0 {
+            consider(-qc / qb);
+        }
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            // The stable pair of roots of a quadratic.
+            let root = -0.5 * (qb + qb.signum() * disc.sqrt());
+            if root != 0.0 {
+                consider(root / qa);
+                consider(qc / root);
+            } else {
+                consider(0.0);
+            }
+        }
+    }
+    best
+}
+
+/// The largest trailing [`RMS_WINDOW`] RMS of `a`, over windows that lie wholly inside the
+/// record. a² is taken linear between nodes (the trapezoidal rule, exact in the mean for a
+/// sampled sinusoid), time-weighted so unequal steps count by their length. A record shorter
+/// than one window gives the RMS of the whole record.
+pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
+    let n = a.len();
+    let start = times[0];
+    if n < 2 || times[n - 1] - start < RMS_WINDOW {
+        let (sum, span) = (1..n).fold((0.0, 0.0), |(s, l), k| {
+            let h = times[k] - times[k - 1];
+            (s + 0.5 * h * (a[k - 1] * a[k - 1] + a[k] * a[k]), l + h)
+        });
+        return if span > 0.0 {
+            (sum / span).sqrt()
+        } else {
+            a[0].abs()
+        };
+    }
+    // prefix[k] = ∫ a² from the start to node k.
+    let mut prefix = Vec::with_capacity(n);
+    let mut sum = 0.0;
+    prefix.push(0.0);
+    for k in 1..n {
+        sum += 0.5 * (times[k] - times[k - 1]) * (a[k - 1] * a[k - 1] + a[k] * a[k]);
+        prefix.push(sum);
+    }
+    // ∫ a² from the start to time s, inside step k.
+    let integral_to = |k: usize, s: f64| {
+        let (g0, g1) = (a[k] * a[k], a[k + 1] * a[k + 1]);
+        let (u, h) = (s - times[k], times[k + 1] - times[k]);
+        prefix[k] + u * g0 + 0.5 * u * u / h * (g1 - g0)
+    };
+    let first = times.partition_point(|&t| t < start + RMS_WINDOW * (1.0 - 1e-12));
+    let mut k = 0;
+    let mut best = 0.0f64;
+    for end in first..n {
+        let s = (times[end] - RMS_WINDOW).max(start);
+        while k + 1 < n - 1 && times[k + 1] <= s {
+            k += 1;
+        }
+        best = best.max(prefix[end] - integral_to(k, s));
+    }
+    (best / RMS_WINDOW).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refined_peak_of_a_sampled_sinusoid_is_the_true_amplitude() {
+        let w = std::f64::consts::TAU * 3.38;
+        let h = 0.005;
+        let times: Vec<f64> = (0..400).map(|n| 0.0017 + n as f64 * h).collect();
+        let x: Vec<f64> = times.iter().map(|t| 0.7 * (w * t).sin()).collect();
+        let sampled = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let slope = |n: usize| 0.7 * w * (w * times[n]).cos();
+        let refined = peak(&times, &x, slope, |n| slope(n + 1));
+        assert!((refined - 0.7).abs() < 1e-6 * 0.7, "{refined}");
+        assert!(sampled < refined);
+    }
+
+    #[test]
+    fn a_corner_peak_is_kept_exactly() {
+        // A tent: slopes +1 and −1 on the two sides of the apex node.
+        let times = [0.0, 1.0, 2.0];
+        let x = [0.0, 1.0, 0.0];
+        let p = peak(
+            &times,
+            &x,
+            |n| if n == 0 { 1.0 } else { -1.0 },
+            |n| {
+                if n == 0 { 1.0 } else { -1.0 }
+            },
+        );
+        assert_eq!(p, 1.0);
+    }
+
+    #[test]
+    fn rms_of_a_sinusoid_is_amplitude_over_root_two() {
+        let w = std::f64::consts::TAU * 2.0;
+        // Unequal steps: the RMS must be time-weighted.
+        let mut times = vec![0.0];
+        while *times.last().unwrap() < 5.0 {
+            let t = *times.last().unwrap();
+            times.push(t + if times.len() % 3 == 0 { 0.004 } else { 0.001 });
+        }
+        let a: Vec<f64> = times.iter().map(|t| 2.0 * (w * t).sin()).collect();
+        let rms = max_trailing_rms(&times, &a);
+        assert!((rms - 2.0 / 2f64.sqrt()).abs() < 1e-4, "{rms}");
+    }
+
+    #[test]
+    fn rms_counts_only_full_windows() {
+        // A 0.5 s burst of amplitude 1 at the start, then silence: the best full window holds
+        // the whole burst, mean square 0.5 × 0.5 s / 1 s.
+        let times: Vec<f64> = (0..=3000).map(|n| n as f64 * 1e-3).collect();
+        let a: Vec<f64> = times
+            .iter()
+            .map(|&t| {
+                if t <= 0.5 {
+                    (std::f64::consts::TAU * 10.0 * t).sin()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let rms = max_trailing_rms(&times, &a);
+        assert!((rms - 0.5).abs() < 2e-3, "{rms}");
+    }
+
+    #[test]
+    fn relative_difference_is_undefined_against_zero() {
+        let c = Metrics {
+            peak_accel: 2.0,
+            rms_accel: 0.0,
+            peak_velocity: 1.0,
+            peak_displacement: 4.0,
+        };
+        let f = c.scaled(1.1);
+        let r = f.relative_to(c);
+        assert!((r.peak_accel.unwrap() - 0.1).abs() < 1e-15);
+        assert_eq!(r.rms_accel, None);
+    }
+}

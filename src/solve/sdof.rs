@@ -1,0 +1,292 @@
+//! One mode as a single-degree-of-freedom oscillator, Eq. (3) / Eq. (12):
+//! q̈ + 2ξω q̇ + ω² q = f(t), with f the modal force per unit modal mass.
+//!
+//! The oscillator is integrated from rest with the exact discrete-time solution for a force
+//! that is linear within each step (state-transition form): with x = (q, q̇),
+//!
+//! x_{n+1} = Φ(h) x_n + Γ₀(h) f_n + Γ₁(h) f_{n+1},
+//! Φ = e^{Ah}, Γ₁ = h φ₂(Ah) b, Γ₀ = h (φ₁(Ah) − φ₂(Ah)) b,
+//!
+//! where A = [[0, 1], [−ω², −2ξω]], b = (0, 1), φ₁(z) = (e^z − 1)/z and
+//! φ₂(z) = (e^z − 1 − z)/z². There is no period error and no stability limit; the only
+//! approximation is the linear interpolation of the force between nodes, whose error on a
+//! response at frequency ω is about (ωh)²/12 (see [`crate::solve::frameworks`]).
+
+use nalgebra::{Complex, Matrix2, Vector2};
+use serde::Serialize;
+
+use crate::solve::grid::TimeGrid;
+
+/// A modal oscillator: natural circular frequency ω (rad/s) and damping ratio ξ (0 < ξ < 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Oscillator {
+    pub omega: f64,
+    pub damping: f64,
+}
+
+impl Oscillator {
+    /// σ = ξω, the decay rate, 1/s.
+    fn decay(self) -> f64 {
+        self.damping * self.omega
+    }
+
+    /// Damped circular frequency ω_d = ω √(1 − ξ²), rad/s.
+    fn damped(self) -> f64 {
+        self.omega * (1.0 - self.damping * self.damping).sqrt()
+    }
+
+    /// The acceleration q̈ = f − 2ξω q̇ − ω² q from the equation of motion.
+    pub fn acceleration(self, force: f64, q: f64, v: f64) -> f64 {
+        force - 2.0 * self.decay() * v - self.omega * self.omega * q
+    }
+
+    /// The jerk d q̈/dt = ḟ − 2ξω q̈ − ω² q̇, given the force slope `slope` on that side.
+    pub fn jerk(self, slope: f64, a: f64, v: f64) -> f64 {
+        slope - 2.0 * self.decay() * a - self.omega * self.omega * v
+    }
+}
+
+/// The exact transition of one step of length h for a force linear within it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    phi: Matrix2<f64>,
+    g0: Vector2<f64>,
+    g1: Vector2<f64>,
+}
+
+impl Step {
+    /// The coefficients Φ(h), Γ₀(h), Γ₁(h) for `osc` and step `h` > 0.
+    ///
+    /// A's eigenvalues are λ = −σ ± iω_d, so any analytic function of Ah follows from its
+    /// value at z = λh (Sylvester's formula for conjugate eigenvalues):
+    /// F(Ah) = (Im F(z) / Im z) Ah + (Re F(z) − Im F(z) Re z / Im z) I.
+    pub fn new(osc: Oscillator, h: f64) -> Step {
+        let (sigma, omega) = (osc.decay(), osc.omega);
+        let z = Complex::new(-sigma * h, osc.damped() * h);
+        let ah = Matrix2::new(0.0, h, -omega * omega * h, -2.0 * sigma * h);
+        let of = |value: Complex<f64>| {
+            let ratio = value.im / z.im;
+            ah * ratio + Matrix2::identity() * (value.re - ratio * z.re)
+        };
+        let (phi1, phi2) = phi_functions(z);
+        let b = Vector2::new(0.0, 1.0);
+        let g1 = of(phi2) * b * h;
+        Step {
+            phi: of(z.exp()),
+            g0: of(phi1) * b * h - g1,
+            g1,
+        }
+    }
+
+    /// The state one step on from `x`, with force `f0` at its start and `f1` at its end.
+    #[inline(always)]
+    pub fn advance(&self, x: Vector2<f64>, f0: f64, f1: f64) -> Vector2<f64> {
+        self.phi * x + self.g0 * f0 + self.g1 * f1
+    }
+}
+
+/// φ₁(z) = (e^z − 1)/z and φ₂(z) = (e^z − 1 − z)/z², by their Taylor series near 0, where the
+/// closed forms cancel catastrophically.
+fn phi_functions(z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
+    if z.norm() < 0.5 {
+        // φ₁ = Σ z^k/(k+1)!, φ₂ = Σ z^k/(k+2)!; 0.5^18/19! < 1e-21.
+        let (mut phi1, mut phi2) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0));
+        let mut term = Complex::new(1.0, 0.0); // z^k / (k+1)!
+        for k in 0..18 {
+            phi1 += term;
+            let next = term / (k + 2) as f64;
+            phi2 += next;
+            term = next * z;
+        }
+        (phi1, phi2)
+    } else {
+        let e = z.exp();
+        ((e - 1.0) / z, (e - 1.0 - z) / (z * z))
+    }
+}
+
+/// Coefficients per distinct step length. A grid has few (a single walker's has four or five),
+/// so a linear scan beats hashing.
+#[derive(Debug, Default)]
+pub struct StepCache {
+    entries: Vec<(u64, Step)>,
+}
+
+impl StepCache {
+    /// The step for `osc` and `h`; the cache serves one oscillator (call [`Self::clear`] between).
+    pub fn get(&mut self, osc: Oscillator, h: f64) -> Step {
+        let key = h.to_bits();
+        if let Some((_, step)) = self.entries.iter().find(|(k, _)| *k == key) {
+            return *step;
+        }
+        let step = Step::new(osc, h);
+        self.entries.push((key, step));
+        step
+    }
+
+    pub fn clear(&mut self) {
+        self.entries.clear();
+    }
+}
+
+/// One mode's response history on a grid, from rest.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModalResponse {
+    pub osc: Oscillator,
+    /// Modal force per unit modal mass at the nodes, m/s² per unit modal coordinate.
+    pub force: Vec<f64>,
+    /// Modal coordinate q(t_n).
+    pub q: Vec<f64>,
+    /// Modal velocity q̇(t_n).
+    pub v: Vec<f64>,
+    /// Modal acceleration q̈(t_n).
+    pub a: Vec<f64>,
+}
+
+impl ModalResponse {
+    /// Slope of the (piecewise linear) force over step n, from node n to n + 1.
+    pub fn force_slope(&self, times: &[f64], n: usize) -> f64 {
+        (self.force[n + 1] - self.force[n]) / (times[n + 1] - times[n])
+    }
+
+    /// The jerk at the start of step n (just after node n).
+    pub fn jerk_after(&self, times: &[f64], n: usize) -> f64 {
+        let slope = self.force_slope(times, n);
+        self.osc.jerk(slope, self.a[n], self.v[n])
+    }
+
+    /// The jerk at the end of step n (just before node n + 1).
+    pub fn jerk_before(&self, times: &[f64], n: usize) -> f64 {
+        let slope = self.force_slope(times, n);
+        self.osc.jerk(slope, self.a[n + 1], self.v[n + 1])
+    }
+
+    /// Whether every value is finite (a guard against absurd inputs).
+    pub fn is_finite(&self) -> bool {
+        let last = self.q.len() - 1;
+        self.q[last].is_finite() && self.v[last].is_finite() && self.a.iter().all(|a| a.is_finite())
+    }
+}
+
+/// Integrates `osc` from rest under `force` (per unit modal mass, one value per node of `grid`).
+pub fn integrate(
+    osc: Oscillator,
+    grid: &TimeGrid,
+    force: Vec<f64>,
+    cache: &mut StepCache,
+) -> ModalResponse {
+    let n = grid.len();
+    assert_eq!(force.len(), n, "one force value per node");
+    let (mut q, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    a[0] = force[0];
+    cache.clear();
+    let mut x = Vector2::zeros();
+    for run in &grid.runs {
+        let step = cache.get(osc, run.h);
+        for m in run.first..run.first + run.steps {
+            x = step.advance(x, force[m], force[m + 1]);
+            q[m + 1] = x[0];
+            v[m + 1] = x[1];
+            a[m + 1] = osc.acceleration(force[m + 1], x[0], x[1]);
+        }
+    }
+    ModalResponse {
+        osc,
+        force,
+        q,
+        v,
+        a,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form response from rest to f(t) = F sin(Ωt): (q, q̇, q̈) at t.
+    fn harmonic_from_rest(osc: Oscillator, force: f64, big_omega: f64, t: f64) -> (f64, f64, f64) {
+        let (w, s, wd) = (osc.omega, osc.decay(), osc.damped());
+        let (k, c) = (w * w - big_omega * big_omega, 2.0 * s * big_omega);
+        let det = k * k + c * c;
+        // Particular solution A_s sin Ωt + A_c cos Ωt.
+        let (a_s, a_c) = (force * k / det, -force * c / det);
+        let c1 = -a_c;
+        let c2 = (s * c1 - big_omega * a_s) / wd;
+        let (sin, cos) = (big_omega * t).sin_cos();
+        let (sd, cd) = (wd * t).sin_cos();
+        let e = (-s * t).exp();
+        let q = a_s * sin + a_c * cos + e * (c1 * cd + c2 * sd);
+        let v = big_omega * (a_s * cos - a_c * sin)
+            + e * ((-s * c1 + wd * c2) * cd + (-s * c2 - wd * c1) * sd);
+        (q, v, osc.acceleration(force * sin, q, v))
+    }
+
+    fn run(osc: Oscillator, grid: &TimeGrid, f: impl Fn(f64) -> f64) -> ModalResponse {
+        let force = grid.times.iter().map(|&t| f(t)).collect();
+        integrate(osc, grid, force, &mut StepCache::default())
+    }
+
+    #[test]
+    fn harmonic_force_from_rest_matches_the_closed_form() {
+        let osc = Oscillator {
+            omega: std::f64::consts::TAU * 3.38,
+            damping: 0.005,
+        };
+        let big_omega = std::f64::consts::TAU * 3.2;
+        let grid = TimeGrid::uniform(0.0, 20.0, 1e-4);
+        let r = run(osc, &grid, |t| 0.01 * (big_omega * t).sin());
+        let (mut q_max, mut a_max, mut q_err, mut a_err) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for (n, &t) in grid.times.iter().enumerate() {
+            let (q, _, a) = harmonic_from_rest(osc, 0.01, big_omega, t);
+            q_max = q_max.max(q.abs());
+            a_max = a_max.max(a.abs());
+            q_err = q_err.max((r.q[n] - q).abs());
+            a_err = a_err.max((r.a[n] - a).abs());
+        }
+        assert!(q_err / q_max < 1e-6, "displacement error {}", q_err / q_max);
+        assert!(a_err / a_max < 1e-6, "acceleration error {}", a_err / a_max);
+    }
+
+    #[test]
+    fn piecewise_linear_force_is_integrated_exactly_at_any_step() {
+        // A ramp then a constant: q = F/ω² (1 − …) is known in closed form only piecewise, so
+        // compare a coarse step with a 64× finer one: both are exact for this force.
+        let osc = Oscillator {
+            omega: 12.0,
+            damping: 0.02,
+        };
+        let f = |t: f64| if t < 1.0 { 3.0 * t } else { 3.0 };
+        let coarse = TimeGrid::with_corners(0.0, 4.0, [1.0], 0.1);
+        let fine = TimeGrid::with_corners(0.0, 4.0, [1.0], 0.1 / 64.0);
+        let (rc, rf) = (run(osc, &coarse, f), run(osc, &fine, f));
+        let last = (rc.q[coarse.len() - 1], rf.q[fine.len() - 1]);
+        assert!((last.0 - last.1).abs() < 1e-11 * last.1, "{last:?}");
+        // And the static limit under the constant part: q → 3/ω².
+        let long = TimeGrid::with_corners(0.0, 400.0, [1.0], 0.5);
+        let rl = run(osc, &long, f);
+        assert!((rl.q[long.len() - 1] - 3.0 / 144.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn free_vibration_decays_at_the_damped_frequency() {
+        // Step response overshoot: 1 + exp(−ξπ/√(1−ξ²)) of the static value.
+        let osc = Oscillator {
+            omega: 20.0,
+            damping: 0.05,
+        };
+        let grid = TimeGrid::uniform(0.0, 2.0, 1e-3);
+        let r = run(osc, &grid, |_| 400.0);
+        let peak = r.q.iter().copied().fold(0.0, f64::max);
+        let expected = 1.0 + (-0.05 * std::f64::consts::PI / (1.0f64 - 0.0025).sqrt()).exp();
+        assert!((peak - expected).abs() < 1e-4, "{peak} vs {expected}");
+    }
+
+    #[test]
+    fn series_and_closed_form_phi_functions_agree_at_the_switch() {
+        let z = Complex::new(-0.01, 0.49999);
+        let (s1, s2) = phi_functions(z);
+        let e = z.exp();
+        let (c1, c2) = ((e - 1.0) / z, (e - 1.0 - z) / (z * z));
+        assert!((s1 - c1).norm() < 1e-14 && (s2 - c2).norm() < 1e-13);
+    }
+}
