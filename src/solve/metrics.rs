@@ -65,6 +65,10 @@ pub const RMS_WINDOW: f64 = 1.0;
 /// (ωh)²/8 < 5 %, i.e. ωh < 0.63: any mode below 20 Hz at the default 5 ms step.
 const REFINE_BAND: f64 = 0.05;
 
+/// Nodes per block in the scans below: a block's largest sample decides whether it is looked
+/// at closely.
+const BLOCK: usize = 64;
+
 /// max |x(t)| of a history known at the nodes `times` with its exact one-sided derivatives:
 /// `slope_after(n)` just after node n and `slope_before(n)` just before node n + 1 (both for
 /// step n). The samples give a lower bound; steps near the largest samples are refined with
@@ -75,18 +79,44 @@ pub fn peak(
     slope_after: impl Fn(usize) -> f64,
     slope_before: impl Fn(usize) -> f64,
 ) -> f64 {
-    let sampled = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let blocks: Vec<f64> = x.chunks(BLOCK).map(max_abs).collect();
+    let sampled = max_abs(&blocks);
     let band = sampled * (1.0 - REFINE_BAND);
     let mut best = sampled;
-    for n in 0..x.len().saturating_sub(1) {
-        if x[n].abs() < band && x[n + 1].abs() < band {
+    for (b, &block_max) in blocks.iter().enumerate() {
+        // A step touching the band has an end in a block whose largest sample is in the band.
+        let next = blocks.get(b + 1).copied().unwrap_or(0.0);
+        if block_max < band && next < band {
             continue;
         }
-        let h = times[n + 1] - times[n];
-        let inside = hermite_extremum(x[n], x[n + 1], h * slope_after(n), h * slope_before(n));
-        best = best.max(inside);
+        let last = ((b + 1) * BLOCK).min(x.len() - 1);
+        for n in b * BLOCK..last {
+            if x[n].abs() < band && x[n + 1].abs() < band {
+                continue;
+            }
+            let h = times[n + 1] - times[n];
+            let inside = hermite_extremum(x[n], x[n + 1], h * slope_after(n), h * slope_before(n));
+            best = best.max(inside);
+        }
     }
     best
+}
+
+/// max |x_k|, with independent lanes so that it vectorises.
+fn max_abs(x: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for (lane, v) in lanes.iter_mut().zip(c) {
+            let v = v.abs();
+            *lane = if v > *lane { v } else { *lane };
+        }
+    }
+    let tail = chunks
+        .remainder()
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    lanes.iter().fold(tail, |m, &v| m.max(v))
 }
 
 /// The largest |p(s)| over 0 < s < 1 at the interior stationary points of the cubic Hermite
@@ -128,6 +158,10 @@ fn hermite_extremum(x0: f64, x1: f64, d0: f64, d1: f64) -> f64 {
 /// record. a² is taken linear between nodes (the trapezoidal rule, exact in the mean for a
 /// sampled sinusoid), time-weighted so unequal steps count by their length. A record shorter
 /// than one window gives the RMS of the whole record.
+///
+/// The mean square is evaluated exactly at every window end that could beat the best: first
+/// at every [`RMS_STRIDE`]-th node, then at the nodes between two of those whose bound
+/// (the earlier value plus all of a² added up to the later node) exceeds the best so found.
 pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
     let n = a.len();
     let start = times[0];
@@ -142,31 +176,85 @@ pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
             a[0].abs()
         };
     }
-    // prefix[k] = ∫ a² from the start to node k.
-    let mut prefix = Vec::with_capacity(n);
-    let mut sum = 0.0;
-    prefix.push(0.0);
-    for k in 1..n {
-        sum += 0.5 * (times[k] - times[k - 1]) * (a[k - 1] * a[k - 1] + a[k] * a[k]);
-        prefix.push(sum);
-    }
-    // ∫ a² from the start to time s, inside step k.
-    let integral_to = |k: usize, s: f64| {
-        let (g0, g1) = (a[k] * a[k], a[k + 1] * a[k + 1]);
-        let (u, h) = (s - times[k], times[k + 1] - times[k]);
-        prefix[k] + u * g0 + 0.5 * u * u / h * (g1 - g0)
-    };
-    let first = times.partition_point(|&t| t < start + RMS_WINDOW * (1.0 - 1e-12));
-    let mut k = 0;
-    let mut best = 0.0f64;
-    for end in first..n {
-        let s = (times[end] - RMS_WINDOW).max(start);
-        while k + 1 < n - 1 && times[k + 1] <= s {
+    let prefix = square_prefix(times, a);
+    // ∫ a² over the window ending at node `end`. `lag` is end − k for the step k holding the
+    // window start: it barely changes from one end to the next, so it is kept as the guess.
+    let window = |end: usize, lag: &mut usize| {
+        let s = times[end] - RMS_WINDOW;
+        let mut k = end - (*lag).min(end);
+        while k > 0 && times[k] > s {
+            k -= 1;
+        }
+        while times[k + 1] <= s {
             k += 1;
         }
-        best = best.max(prefix[end] - integral_to(k, s));
+        *lag = end - k;
+        let k = &k;
+        let (g0, g1) = (a[*k] * a[*k], a[*k + 1] * a[*k + 1]);
+        let (u, h) = (s - times[*k], times[*k + 1] - times[*k]);
+        prefix[end] - prefix[*k] - u * (g0 + 0.5 * u / h * (g1 - g0))
+    };
+    let first = times.partition_point(|&t| t < start + RMS_WINDOW * (1.0 - 1e-12));
+    let (mut lag, mut best) = (first, 0.0f64);
+    let coarse: Vec<f64> = (first..n)
+        .step_by(RMS_STRIDE)
+        .map(|end| {
+            let w = window(end, &mut lag);
+            best = best.max(w);
+            w
+        })
+        .collect();
+    for (c, &w) in coarse.iter().enumerate() {
+        let end = first + c * RMS_STRIDE;
+        let next = (end + RMS_STRIDE).min(n);
+        if w + (prefix[next - 1] - prefix[end]) <= best {
+            continue;
+        }
+        for between in end + 1..next {
+            best = best.max(window(between, &mut lag));
+        }
     }
     (best / RMS_WINDOW).sqrt()
+}
+
+/// Window ends evaluated in the first pass of [`max_trailing_rms`].
+const RMS_STRIDE: usize = 8;
+
+/// prefix[k] = ∫ a² from the first node to node k, trapezoidal.
+fn square_prefix(times: &[f64], a: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    let mut prefix = vec![0.0; n];
+    let mut sum = 0.0;
+    // Four steps per addition to the running sum, so that its dependency chain is not the
+    // bottleneck; the partial sums inside a group do not depend on each other.
+    let mut k = 0;
+    while k + 4 < n {
+        let t = &times[k..k + 5];
+        let g = [
+            a[k] * a[k],
+            a[k + 1] * a[k + 1],
+            a[k + 2] * a[k + 2],
+            a[k + 3] * a[k + 3],
+        ];
+        let g4 = a[k + 4] * a[k + 4];
+        let s0 = 0.5 * (t[1] - t[0]) * (g[0] + g[1]);
+        let s1 = 0.5 * (t[2] - t[1]) * (g[1] + g[2]);
+        let s2 = 0.5 * (t[3] - t[2]) * (g[2] + g[3]);
+        let s3 = 0.5 * (t[4] - t[3]) * (g[3] + g4);
+        let (s01, s23) = (s0 + s1, s2 + s3);
+        prefix[k + 1] = sum + s0;
+        prefix[k + 2] = sum + s01;
+        prefix[k + 3] = sum + (s01 + s2);
+        sum += s01 + s23;
+        prefix[k + 4] = sum;
+        k += 4;
+    }
+    while k + 1 < n {
+        sum += 0.5 * (times[k + 1] - times[k]) * (a[k] * a[k] + a[k + 1] * a[k + 1]);
+        prefix[k + 1] = sum;
+        k += 1;
+    }
+    prefix
 }
 
 #[cfg(test)]

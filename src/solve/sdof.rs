@@ -169,6 +169,10 @@ impl ModalResponse {
 }
 
 /// Integrates `osc` from rest under `force` (per unit modal mass, one value per node of `grid`).
+///
+/// Within a run of equal steps the recurrence is carried on the shifted state
+/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
+/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
 pub fn integrate(
     osc: Oscillator,
     grid: &TimeGrid,
@@ -177,19 +181,26 @@ pub fn integrate(
 ) -> ModalResponse {
     let n = grid.len();
     assert_eq!(force.len(), n, "one force value per node");
-    let (mut q, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    a[0] = force[0];
+    let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
     cache.clear();
     let mut x = Vector2::zeros();
     for run in &grid.runs {
         let step = cache.get(osc, run.h);
-        for m in run.first..run.first + run.steps {
-            x = step.advance(x, force[m], force[m + 1]);
-            q[m + 1] = x[0];
-            v[m + 1] = x[1];
-            a[m + 1] = osc.acceleration(force[m + 1], x[0], x[1]);
-        }
+        let nodes = run.first..run.first + run.steps + 1;
+        x = advance_run(
+            &step,
+            x,
+            &force[nodes.clone()],
+            &mut q[nodes.clone()],
+            &mut v[nodes],
+        );
     }
+    let a = force
+        .iter()
+        .zip(&q)
+        .zip(&v)
+        .map(|((&f, &q), &v)| osc.acceleration(f, q, v))
+        .collect();
     ModalResponse {
         osc,
         force,
@@ -197,6 +208,39 @@ pub fn integrate(
         v,
         a,
     }
+}
+
+/// Carries the state `x` at the first node of a run of equal steps through its nodes (`f`,
+/// `q`, `v` hold the run's nodes, first included) and returns the state at the last.
+fn advance_run(
+    step: &Step,
+    x: Vector2<f64>,
+    f: &[f64],
+    q: &mut [f64],
+    v: &mut [f64],
+) -> Vector2<f64> {
+    let (phi, g1) = (step.phi, step.g1);
+    let k = phi * g1 + step.g0;
+    let phi2 = phi * phi;
+    let k2 = phi * k;
+    let mut y = x - g1 * f[0];
+    let steps = f.len() - 1;
+    let mut m = 0;
+    while m + 2 <= steps {
+        let (f0, f1) = (f[m], f[m + 1]);
+        let y1 = phi * y + k * f0;
+        y = phi2 * y + (k2 * f0 + k * f1);
+        let (x1, x2) = (y1 + g1 * f1, y + g1 * f[m + 2]);
+        (q[m + 1], v[m + 1]) = (x1[0], x1[1]);
+        (q[m + 2], v[m + 2]) = (x2[0], x2[1]);
+        m += 2;
+    }
+    if m < steps {
+        y = phi * y + k * f[m];
+        let x1 = y + g1 * f[m + 1];
+        (q[m + 1], v[m + 1]) = (x1[0], x1[1]);
+    }
+    Vector2::new(q[steps], v[steps])
 }
 
 #[cfg(test)]
