@@ -26,8 +26,8 @@ use crate::solve::SolveError;
 use crate::solve::grid::TimeGrid;
 use crate::solve::load::Footfall;
 use crate::solve::metrics::{self, Metrics};
-use crate::solve::modal::{Frameworks, modal_forces};
-use crate::solve::sdof::{ModalResponse, Oscillator, StepCache, integrate};
+use crate::solve::modal::{Frameworks, ModalForces, modal_forces};
+use crate::solve::sdof::{ModalResponse, Oscillator, StepCache, integrate_all};
 
 /// Largest relative error (ωh)²/12 allowed for the linear interpolation of the force at the
 /// highest mode's frequency.
@@ -197,7 +197,8 @@ impl Analysed {
     }
 }
 
-/// Runs the methods of `analysis` for the footfalls on `grid`. `arm(section)` is the moment
+/// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep).
+/// `arm(section)` is the moment
 /// arm d of Eq. (18) at a response section (a walker's path position there; for crowds the
 /// centreline's offset from G).
 pub fn analyse(
@@ -205,7 +206,7 @@ pub fn analyse(
     modes: &[Mode],
     analysis: &Analysis,
     footfalls: &[Footfall],
-    grid: &TimeGrid,
+    grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
 ) -> Result<Analysed, SolveError> {
     let runs = |m: Method| analysis.methods.contains(&m);
@@ -213,35 +214,8 @@ pub fn analyse(
         bending: runs(Method::Bending) || runs(Method::Factors),
         coupled: runs(Method::Coupled),
     };
-    let forces = modal_forces(deck, modes, footfalls, grid, which);
-    let mut cache = StepCache::default();
-    let mut respond =
-        |forces: Vec<Option<Vec<f64>>>| -> Result<Vec<Option<ModalResponse>>, SolveError> {
-            forces
-                .into_iter()
-                .zip(modes)
-                .map(|(force, mode)| {
-                    force
-                        .map(|force| {
-                            let osc = Oscillator {
-                                omega: mode.omega(),
-                                damping: mode.damping,
-                            };
-                            let r = integrate(osc, grid, force, &mut cache);
-                            if r.is_finite() {
-                                Ok(r)
-                            } else {
-                                Err(SolveError::NonFinite {
-                                    mode: mode.name.clone(),
-                                })
-                            }
-                        })
-                        .transpose()
-                })
-                .collect()
-        };
-    let bending = respond(forces.bending)?;
-    let coupled = respond(forces.coupled)?;
+    let forces = modal_forces(deck, modes, footfalls, &grid, which);
+    let (bending, coupled) = integrate_modes(modes, &grid, forces)?;
 
     let times = &grid.times;
     let mut modal_metrics = ModalMetrics::new(modes.len());
@@ -377,11 +351,44 @@ pub fn analyse(
         factors,
         results,
         histories: Histories {
-            times: grid.times.clone(),
+            times: grid.times,
             bending: keep(bending),
             coupled: keep(coupled),
         },
     })
+}
+
+/// Modal responses per mode: (bending, coupled), each `None` where its force is. A mode's two
+/// forces go through its oscillator together.
+type Responses = Vec<Option<ModalResponse>>;
+fn integrate_modes(
+    modes: &[Mode],
+    grid: &TimeGrid,
+    forces: ModalForces,
+) -> Result<(Responses, Responses), SolveError> {
+    let mut cache = StepCache::default();
+    let (mut bending, mut coupled) = (Vec::new(), Vec::new());
+    for ((mode, b), c) in modes.iter().zip(forces.bending).zip(forces.coupled) {
+        let osc = Oscillator {
+            omega: mode.omega(),
+            damping: mode.damping,
+        };
+        let (has_b, has_c) = (b.is_some(), c.is_some());
+        let mut out =
+            integrate_all(osc, grid, b.into_iter().chain(c).collect(), &mut cache).into_iter();
+        let (rb, rc) = (
+            has_b.then(|| out.next()).flatten(),
+            has_c.then(|| out.next()).flatten(),
+        );
+        if rb.iter().chain(&rc).any(|r| !r.is_finite()) {
+            return Err(SolveError::NonFinite {
+                mode: mode.name.clone(),
+            });
+        }
+        bending.push(rb);
+        coupled.push(rc);
+    }
+    Ok((bending, coupled))
 }
 
 /// The modes for which `missing(j)` holds, excluded for `reason`.

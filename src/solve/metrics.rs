@@ -79,8 +79,34 @@ pub fn peak(
     slope_after: impl Fn(usize) -> f64,
     slope_before: impl Fn(usize) -> f64,
 ) -> f64 {
-    let blocks: Vec<f64> = x.chunks(BLOCK).map(max_abs).collect();
-    let sampled = max_abs(&blocks);
+    SCRATCH.with_borrow_mut(|scratch| {
+        scratch.blocks.clear();
+        scratch.blocks.extend(x.chunks(BLOCK).map(max_abs));
+        refined_peak(times, x, &scratch.blocks, slope_after, slope_before)
+    })
+}
+
+/// Reusable buffers, so that the metrics of a job allocate nothing.
+#[derive(Default)]
+struct Scratch {
+    blocks: Vec<f64>,
+    prefix: Vec<f64>,
+    coarse: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
+}
+
+/// [`peak`] given the largest |x| of each [`BLOCK`] of nodes.
+fn refined_peak(
+    times: &[f64],
+    x: &[f64],
+    blocks: &[f64],
+    slope_after: impl Fn(usize) -> f64,
+    slope_before: impl Fn(usize) -> f64,
+) -> f64 {
+    let sampled = max_abs(blocks);
     let band = sampled * (1.0 - REFINE_BAND);
     let mut best = sampled;
     for (b, &block_max) in blocks.iter().enumerate() {
@@ -176,7 +202,17 @@ pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
             a[0].abs()
         };
     }
-    let prefix = square_prefix(times, a);
+    SCRATCH.with_borrow_mut(|scratch| {
+        let Scratch { prefix, coarse, .. } = scratch;
+        square_prefix(times, a, prefix);
+        max_window(times, a, prefix, coarse)
+    })
+}
+
+/// [`max_trailing_rms`] of a record at least one window long, given the prefix integral of a²;
+/// `coarse` is scratch.
+fn max_window(times: &[f64], a: &[f64], prefix: &[f64], coarse: &mut Vec<f64>) -> f64 {
+    let (n, start) = (a.len(), times[0]);
     // ∫ a² over the window ending at node `end`. `lag` is end − k for the step k holding the
     // window start: it barely changes from one end to the next, so it is kept as the guess.
     let window = |end: usize, lag: &mut usize| {
@@ -196,14 +232,12 @@ pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
     };
     let first = times.partition_point(|&t| t < start + RMS_WINDOW * (1.0 - 1e-12));
     let (mut lag, mut best) = (first, 0.0f64);
-    let coarse: Vec<f64> = (first..n)
-        .step_by(RMS_STRIDE)
-        .map(|end| {
-            let w = window(end, &mut lag);
-            best = best.max(w);
-            w
-        })
-        .collect();
+    coarse.clear();
+    coarse.extend((first..n).step_by(RMS_STRIDE).map(|end| {
+        let w = window(end, &mut lag);
+        best = best.max(w);
+        w
+    }));
     for (c, &w) in coarse.iter().enumerate() {
         let end = first + c * RMS_STRIDE;
         let next = (end + RMS_STRIDE).min(n);
@@ -221,40 +255,30 @@ pub fn max_trailing_rms(times: &[f64], a: &[f64]) -> f64 {
 const RMS_STRIDE: usize = 8;
 
 /// prefix[k] = ∫ a² from the first node to node k, trapezoidal.
-fn square_prefix(times: &[f64], a: &[f64]) -> Vec<f64> {
+fn square_prefix(times: &[f64], a: &[f64], prefix: &mut Vec<f64>) {
     let n = a.len();
-    let mut prefix = vec![0.0; n];
+    prefix.clear();
+    prefix.resize(n, 0.0);
+    // The trapezoid of each step (equal-length slices, so the loop vectorises) …
+    let (t0, t1, a0, a1) = (&times[..n - 1], &times[1..], &a[..n - 1], &a[1..]);
+    let areas = &mut prefix[1..];
+    for k in 0..n - 1 {
+        areas[k] = 0.5 * (t1[k] - t0[k]) * (a0[k] * a0[k] + a1[k] * a1[k]);
+    }
+    // … then their running sum, four steps per addition to it so that its dependency chain
+    // is not the bottleneck (the partial sums inside a group do not depend on each other).
     let mut sum = 0.0;
-    // Four steps per addition to the running sum, so that its dependency chain is not the
-    // bottleneck; the partial sums inside a group do not depend on each other.
-    let mut k = 0;
-    while k + 4 < n {
-        let t = &times[k..k + 5];
-        let g = [
-            a[k] * a[k],
-            a[k + 1] * a[k + 1],
-            a[k + 2] * a[k + 2],
-            a[k + 3] * a[k + 3],
-        ];
-        let g4 = a[k + 4] * a[k + 4];
-        let s0 = 0.5 * (t[1] - t[0]) * (g[0] + g[1]);
-        let s1 = 0.5 * (t[2] - t[1]) * (g[1] + g[2]);
-        let s2 = 0.5 * (t[3] - t[2]) * (g[2] + g[3]);
-        let s3 = 0.5 * (t[4] - t[3]) * (g[3] + g4);
-        let (s01, s23) = (s0 + s1, s2 + s3);
-        prefix[k + 1] = sum + s0;
-        prefix[k + 2] = sum + s01;
-        prefix[k + 3] = sum + (s01 + s2);
+    let mut groups = areas.chunks_exact_mut(4);
+    for g in &mut groups {
+        let (s01, s23) = (g[0] + g[1], g[2] + g[3]);
+        let (p0, p1, p2) = (sum + g[0], sum + s01, sum + (s01 + g[2]));
         sum += s01 + s23;
-        prefix[k + 4] = sum;
-        k += 4;
+        g.copy_from_slice(&[p0, p1, p2, sum]);
     }
-    while k + 1 < n {
-        sum += 0.5 * (times[k + 1] - times[k]) * (a[k] * a[k] + a[k + 1] * a[k + 1]);
-        prefix[k + 1] = sum;
-        k += 1;
+    for x in groups.into_remainder() {
+        sum += *x;
+        *x = sum;
     }
-    prefix
 }
 
 #[cfg(test)]

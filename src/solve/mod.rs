@@ -110,7 +110,7 @@ fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, Solv
         &scenario.modes,
         &scenario.analysis,
         &walk.footfalls,
-        &grid,
+        grid,
         arm,
     )
     .map_err(|e| SolveError::Case {

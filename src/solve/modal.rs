@@ -80,15 +80,50 @@ fn add_scaled(out: &mut [f64], samples: &[f64], scale: f64) {
 }
 
 /// Samples one footfall's force on the nodes of its contact, reusing the previous footfall's
-/// samples when it has the same gait and weight and the nodes fall at the same instants of its
+/// samples when it has the same gait and weight and its nodes fall at the same instants of its
 /// contact (every interior footfall of a steady walker on its corner grid).
 #[derive(Debug, Default)]
 struct Sampler {
     gait: Option<Gait>,
     weight: f64,
-    /// Contact time τ of each sampled node, s.
-    taus: Vec<f64>,
+    /// The runs of equal steps that the last sampled contact spans.
+    segments: Vec<Segment>,
+    scratch: Vec<Segment>,
     samples: Vec<f64>,
+    /// The first contact node of the last footfall: where the next search starts.
+    first: usize,
+}
+
+/// The first index at which `before` turns false in the sorted `values`, like
+/// `partition_point`, found by galloping from `hint` (footfalls mostly come in time order).
+fn search(values: &[f64], hint: usize, before: impl Fn(f64) -> bool) -> usize {
+    let hint = hint.min(values.len());
+    if hint > 0 && !before(values[hint - 1]) {
+        return values[..hint].partition_point(|&v| before(v));
+    }
+    let mut width = 1;
+    let mut low = hint;
+    while low + width < values.len() && before(values[low + width]) {
+        low += width;
+        width *= 2;
+    }
+    let high = (low + width).min(values.len());
+    low + values[low..high].partition_point(|&v| before(v))
+}
+
+/// The nodes of a contact inside one run: `nodes` nodes `h` apart, the first at contact
+/// time `tau`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    h: f64,
+    nodes: usize,
+    tau: f64,
+}
+
+impl Segment {
+    fn same_as(&self, other: &Segment) -> bool {
+        self.h == other.h && self.nodes == other.nodes && (self.tau - other.tau).abs() <= 1e-12
+    }
 }
 
 impl Sampler {
@@ -97,43 +132,51 @@ impl Sampler {
     fn sample(&mut self, footfall: &Footfall, grid: &TimeGrid) -> Option<(usize, &[f64])> {
         if self.gait.is_none_or(|g| g.pacing != footfall.pacing) {
             self.gait = Some(Gait::new(footfall.pacing));
-            self.taus.clear();
+            self.segments.clear();
         }
         let gait = self.gait.expect("set above");
         let times = &grid.times;
         // Nodes within rounding of heel strike or toe-off belong to the contact (P_i = 0 there).
         let slack = 1e-9;
-        let first = times.partition_point(|&t| t < footfall.time - slack);
-        let end = times.partition_point(|&t| t <= footfall.time + gait.contact + slack);
+        let first = search(times, self.first, |t| t < footfall.time - slack);
+        let end = search(times, first, |t| t <= footfall.time + gait.contact + slack);
+        self.first = first;
         if first >= end {
             return None;
         }
-        let len = end - first;
+        // Within a run the nodes are equally spaced.
+        self.scratch.clear();
+        let mut node = first;
+        let mut run_index = grid.run_of_step(first).min(grid.runs.len() - 1);
+        while node < end {
+            while run_index + 1 < grid.runs.len() && grid.runs[run_index + 1].first <= node {
+                run_index += 1;
+            }
+            let run = grid.runs[run_index];
+            let upto = end.min(run.first + run.steps + 1);
+            self.scratch.push(Segment {
+                h: run.h,
+                nodes: upto - node,
+                tau: times[node] - footfall.time,
+            });
+            node = upto;
+        }
         let same = self.weight == footfall.weight
-            && self.taus.len() == len
+            && self.segments.len() == self.scratch.len()
             && self
-                .taus
+                .segments
                 .iter()
-                .zip(&times[first..end])
-                .all(|(tau, t)| (t - footfall.time - tau).abs() <= 1e-12);
+                .zip(&self.scratch)
+                .all(|(a, b)| a.same_as(b));
         if !same {
             self.weight = footfall.weight;
-            self.taus.clear();
-            self.taus
-                .extend(times[first..end].iter().map(|t| t - footfall.time));
-            self.samples.resize(len, 0.0);
-            // Sample run by run: within a run the nodes are equally spaced.
-            let mut node = first;
-            while node < end {
-                let run = grid.run_of_step(node).min(grid.runs.len() - 1);
-                let upto = end.min(grid.runs[run].first + grid.runs[run].steps + 1);
-                gait.sample(
-                    footfall.weight,
-                    self.taus[node - first],
-                    grid.runs[run].h,
-                    &mut self.samples[node - first..upto - first],
-                );
-                node = upto;
+            std::mem::swap(&mut self.segments, &mut self.scratch);
+            self.samples.resize(end - first, 0.0);
+            let mut at = 0;
+            for segment in &self.segments {
+                let out = &mut self.samples[at..at + segment.nodes];
+                gait.sample(footfall.weight, segment.tau, segment.h, out);
+                at += segment.nodes;
             }
         }
         Some((first, &self.samples))

@@ -77,12 +77,6 @@ impl Step {
             g1,
         }
     }
-
-    /// The state one step on from `x`, with force `f0` at its start and `f1` at its end.
-    #[inline(always)]
-    pub fn advance(&self, x: Vector2<f64>, f0: f64, f1: f64) -> Vector2<f64> {
-        self.phi * x + self.g0 * f0 + self.g1 * f1
-    }
 }
 
 /// φ₁(z) = (e^z − 1)/z and φ₂(z) = (e^z − 1 − z)/z², by their Taylor series near 0, where the
@@ -133,8 +127,6 @@ impl StepCache {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModalResponse {
     pub osc: Oscillator,
-    /// Modal force per unit modal mass at the nodes, m/s² per unit modal coordinate.
-    pub force: Vec<f64>,
     /// Modal coordinate q(t_n).
     pub q: Vec<f64>,
     /// Modal velocity q̇(t_n).
@@ -144,9 +136,15 @@ pub struct ModalResponse {
 }
 
 impl ModalResponse {
+    /// The force per unit modal mass at node n, from the equation of motion:
+    /// f = q̈ + 2ξω q̇ + ω² q.
+    fn force(&self, n: usize) -> f64 {
+        self.a[n] + 2.0 * self.osc.decay() * self.v[n] + self.osc.omega * self.osc.omega * self.q[n]
+    }
+
     /// Slope of the (piecewise linear) force over step n, from node n to n + 1.
     pub fn force_slope(&self, times: &[f64], n: usize) -> f64 {
-        (self.force[n + 1] - self.force[n]) / (times[n + 1] - times[n])
+        (self.force(n + 1) - self.force(n)) / (times[n + 1] - times[n])
     }
 
     /// The jerk at the start of step n (just after node n).
@@ -161,86 +159,163 @@ impl ModalResponse {
         self.osc.jerk(slope, self.a[n + 1], self.v[n + 1])
     }
 
-    /// Whether every value is finite (a guard against absurd inputs).
+    /// Whether the response stayed finite (a guard against absurd inputs): a NaN or an
+    /// infinity anywhere in the force or the state propagates to the final state.
     pub fn is_finite(&self) -> bool {
         let last = self.q.len() - 1;
-        self.q[last].is_finite() && self.v[last].is_finite() && self.a.iter().all(|a| a.is_finite())
+        self.q[last].is_finite() && self.v[last].is_finite() && self.a[last].is_finite()
     }
 }
 
 /// Integrates `osc` from rest under `force` (per unit modal mass, one value per node of `grid`).
-///
-/// Within a run of equal steps the recurrence is carried on the shifted state
-/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
-/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
 pub fn integrate(
     osc: Oscillator,
     grid: &TimeGrid,
     force: Vec<f64>,
     cache: &mut StepCache,
 ) -> ModalResponse {
-    let n = grid.len();
-    assert_eq!(force.len(), n, "one force value per node");
-    let (mut q, mut v) = (vec![0.0; n], vec![0.0; n]);
-    cache.clear();
-    let mut x = Vector2::zeros();
-    for run in &grid.runs {
-        let step = cache.get(osc, run.h);
-        let nodes = run.first..run.first + run.steps + 1;
-        x = advance_run(
-            &step,
-            x,
-            &force[nodes.clone()],
-            &mut q[nodes.clone()],
-            &mut v[nodes],
-        );
-    }
-    let a = force
-        .iter()
-        .zip(&q)
-        .zip(&v)
-        .map(|((&f, &q), &v)| osc.acceleration(f, q, v))
-        .collect();
-    ModalResponse {
-        osc,
-        force,
-        q,
-        v,
-        a,
-    }
+    let mut out = integrate_all(osc, grid, vec![force], cache);
+    out.pop().expect("one response per force")
 }
 
-/// Carries the state `x` at the first node of a run of equal steps through its nodes (`f`,
-/// `q`, `v` hold the run's nodes, first included) and returns the state at the last.
-fn advance_run(
-    step: &Step,
-    x: Vector2<f64>,
-    f: &[f64],
-    q: &mut [f64],
-    v: &mut [f64],
-) -> Vector2<f64> {
-    let (phi, g1) = (step.phi, step.g1);
-    let k = phi * g1 + step.g0;
-    let phi2 = phi * phi;
-    let k2 = phi * k;
-    let mut y = x - g1 * f[0];
-    let steps = f.len() - 1;
-    let mut m = 0;
-    while m + 2 <= steps {
-        let (f0, f1) = (f[m], f[m + 1]);
-        let y1 = phi * y + k * f0;
-        y = phi2 * y + (k2 * f0 + k * f1);
-        let (x1, x2) = (y1 + g1 * f1, y + g1 * f[m + 2]);
-        (q[m + 1], v[m + 1]) = (x1[0], x1[1]);
-        (q[m + 2], v[m + 2]) = (x2[0], x2[1]);
-        m += 2;
+/// Integrates `osc` from rest under each of `forces` (e.g. a mode's bending and coupled
+/// forces), two at a time: both share the step coefficients and one dependency chain.
+///
+/// Within a run of equal steps the recurrence is carried on the shifted state
+/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
+/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
+pub fn integrate_all(
+    osc: Oscillator,
+    grid: &TimeGrid,
+    forces: Vec<Vec<f64>>,
+    cache: &mut StepCache,
+) -> Vec<ModalResponse> {
+    let n = grid.len();
+    cache.clear();
+    let mut out = Vec::with_capacity(forces.len());
+    let mut forces = forces.into_iter();
+    loop {
+        match (forces.next(), forces.next()) {
+            (Some(f0), Some(f1)) => out.extend(integrate_lanes(osc, grid, [f0, f1], cache)),
+            (Some(f0), None) => out.extend(integrate_lanes(osc, grid, [f0], cache)),
+            _ => break,
+        }
     }
-    if m < steps {
-        y = phi * y + k * f[m];
-        let x1 = y + g1 * f[m + 1];
-        (q[m + 1], v[m + 1]) = (x1[0], x1[1]);
+    debug_assert!(out.iter().all(|r| r.q.len() == n));
+    out
+}
+
+/// [`integrate_all`] for `L` forces at once; each force array becomes its acceleration.
+fn integrate_lanes<const L: usize>(
+    osc: Oscillator,
+    grid: &TimeGrid,
+    mut forces: [Vec<f64>; L],
+    cache: &mut StepCache,
+) -> [ModalResponse; L] {
+    let n = grid.len();
+    for f in &forces {
+        assert_eq!(f.len(), n, "one force value per node");
     }
-    Vector2::new(q[steps], v[steps])
+    // From rest: q = q̇ = 0 at the first node; each run appends its other nodes.
+    let mut q: [Vec<f64>; L] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut v: [Vec<f64>; L] = std::array::from_fn(|_| Vec::with_capacity(n));
+    for l in 0..L {
+        q[l].push(0.0);
+        v[l].push(0.0);
+    }
+    let mut x = [[0.0; 2]; L];
+    for run in &grid.runs {
+        let kernel = Kernel::new(&cache.get(osc, run.h));
+        let nodes = run.first..run.first + run.steps + 1;
+        let f = std::array::from_fn(|l| &forces[l][nodes.clone()]);
+        x = kernel.run(x, f, &mut q, &mut v);
+    }
+    // The force arrays become the accelerations, q̈ = f − 2ξω q̇ − ω² q.
+    for l in 0..L {
+        for ((f, &q), &v) in forces[l].iter_mut().zip(&q[l]).zip(&v[l]) {
+            *f = osc.acceleration(*f, q, v);
+        }
+    }
+    let mut lanes = q.into_iter().zip(v).zip(forces);
+    std::array::from_fn(|_| {
+        let ((q, v), a) = lanes.next().expect("L lanes");
+        ModalResponse { osc, q, v, a }
+    })
+}
+
+/// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars:
+/// y_{n+1} = Φ y_n + k f_n and y_{n+2} = Φ² y_n + Φk f_n + k f_{n+1}, k = ΦΓ₁ + Γ₀.
+struct Kernel {
+    phi: [f64; 4],
+    phi2: [f64; 4],
+    k: [f64; 2],
+    phik: [f64; 2],
+    g1: [f64; 2],
+}
+
+impl Kernel {
+    fn new(step: &Step) -> Kernel {
+        let k = step.phi * step.g1 + step.g0;
+        let (phi2, phik) = (step.phi * step.phi, step.phi * k);
+        let m = |a: Matrix2<f64>| [a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]];
+        Kernel {
+            phi: m(step.phi),
+            phi2: m(phi2),
+            k: [k[0], k[1]],
+            phik: [phik[0], phik[1]],
+            g1: [step.g1[0], step.g1[1]],
+        }
+    }
+
+    /// Carries the states `x` of each lane at the first node of the run through its other
+    /// nodes (`f` holds each lane's run nodes, first included), appending them to `q` and `v`,
+    /// and returns the states at the last.
+    fn run<const L: usize>(
+        &self,
+        x: [[f64; 2]; L],
+        f: [&[f64]; L],
+        q: &mut [Vec<f64>; L],
+        v: &mut [Vec<f64>; L],
+    ) -> [[f64; 2]; L] {
+        let Kernel {
+            phi: p,
+            phi2: r,
+            k,
+            phik,
+            g1,
+        } = *self;
+        let mut y: [[f64; 2]; L] =
+            std::array::from_fn(|l| [x[l][0] - g1[0] * f[l][0], x[l][1] - g1[1] * f[l][0]]);
+        let steps = f[0].len() - 1;
+        let mut m = 0;
+        while m + 2 <= steps {
+            for l in 0..L {
+                let (f0, f1, f2) = (f[l][m], f[l][m + 1], f[l][m + 2]);
+                let [a, b] = y[l];
+                let once = [
+                    p[0] * a + p[1] * b + k[0] * f0,
+                    p[2] * a + p[3] * b + k[1] * f0,
+                ];
+                let twice = [
+                    r[0] * a + r[1] * b + (phik[0] * f0 + k[0] * f1),
+                    r[2] * a + r[3] * b + (phik[1] * f0 + k[1] * f1),
+                ];
+                q[l].extend([once[0] + g1[0] * f1, twice[0] + g1[0] * f2]);
+                v[l].extend([once[1] + g1[1] * f1, twice[1] + g1[1] * f2]);
+                y[l] = twice;
+            }
+            m += 2;
+        }
+        if m < steps {
+            for l in 0..L {
+                let (f0, f1) = (f[l][m], f[l][m + 1]);
+                let [a, b] = y[l];
+                q[l].push(p[0] * a + p[1] * b + k[0] * f0 + g1[0] * f1);
+                v[l].push(p[2] * a + p[3] * b + k[1] * f0 + g1[1] * f1);
+            }
+        }
+        std::array::from_fn(|l| [q[l][q[l].len() - 1], v[l][v[l].len() - 1]])
+    }
 }
 
 #[cfg(test)]
