@@ -67,7 +67,7 @@ const REFINE_BAND: f64 = 0.05;
 
 /// Nodes per block in the scans below: a block's largest sample decides whether it is looked
 /// at closely.
-const BLOCK: usize = 64;
+const BLOCK: usize = 256;
 
 /// max |x(t)| of a history known at the nodes `times` with its exact one-sided derivatives:
 /// `slope_after(n)` just after node n and `slope_before(n)` just before node n + 1 (both for
@@ -130,8 +130,8 @@ fn refined_peak(
 
 /// max |x_k|, with independent lanes so that it vectorises.
 fn max_abs(x: &[f64]) -> f64 {
-    let mut lanes = [0.0f64; 4];
-    let mut chunks = x.chunks_exact(4);
+    let mut lanes = [0.0f64; 8];
+    let mut chunks = x.chunks_exact(8);
     for c in &mut chunks {
         for (lane, v) in lanes.iter_mut().zip(c) {
             let v = v.abs();
@@ -258,13 +258,16 @@ const RMS_STRIDE: usize = 8;
 fn square_prefix(times: &[f64], a: &[f64], prefix: &mut Vec<f64>) {
     let n = a.len();
     prefix.clear();
-    prefix.resize(n, 0.0);
-    // The trapezoid of each step (equal-length slices, so the loop vectorises) …
+    prefix.push(0.0);
+    // The trapezoid of each step (a zip of equal slices, so that it vectorises) …
     let (t0, t1, a0, a1) = (&times[..n - 1], &times[1..], &a[..n - 1], &a[1..]);
+    prefix.extend(
+        t0.iter()
+            .zip(t1)
+            .zip(a0.iter().zip(a1))
+            .map(|((t0, t1), (a0, a1))| 0.5 * (t1 - t0) * (a0 * a0 + a1 * a1)),
+    );
     let areas = &mut prefix[1..];
-    for k in 0..n - 1 {
-        areas[k] = 0.5 * (t1[k] - t0[k]) * (a0[k] * a0[k] + a1[k] * a1[k]);
-    }
     // … then their running sum, four steps per addition to it so that its dependency chain
     // is not the bottleneck (the partial sums inside a group do not depend on each other).
     let mut sum = 0.0;

@@ -217,18 +217,16 @@ fn integrate_lanes<const L: usize>(
         assert_eq!(f.len(), n, "one force value per node");
     }
     // From rest: q = q̇ = 0 at the first node; each run appends its other nodes.
-    let mut q: [Vec<f64>; L] = std::array::from_fn(|_| Vec::with_capacity(n));
-    let mut v: [Vec<f64>; L] = std::array::from_fn(|_| Vec::with_capacity(n));
-    for l in 0..L {
-        q[l].push(0.0);
-        v[l].push(0.0);
-    }
+    let mut q: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
+    let mut v: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut x = [[0.0; 2]; L];
     for run in &grid.runs {
         let kernel = Kernel::new(&cache.get(osc, run.h));
         let nodes = run.first..run.first + run.steps + 1;
         let f = std::array::from_fn(|l| &forces[l][nodes.clone()]);
-        x = kernel.run(x, f, &mut q, &mut v);
+        let mut qs = q.each_mut().map(|q| &mut q[nodes.clone()]);
+        let mut vs = v.each_mut().map(|v| &mut v[nodes.clone()]);
+        x = kernel.run(x, f, &mut qs, &mut vs);
     }
     // The force arrays become the accelerations, q̈ = f − 2ξω q̇ − ω² q.
     for l in 0..L {
@@ -274,8 +272,8 @@ impl Kernel {
         &self,
         x: [[f64; 2]; L],
         f: [&[f64]; L],
-        q: &mut [Vec<f64>; L],
-        v: &mut [Vec<f64>; L],
+        q: &mut [&mut [f64]; L],
+        v: &mut [&mut [f64]; L],
     ) -> [[f64; 2]; L] {
         let Kernel {
             phi: p,
@@ -300,8 +298,8 @@ impl Kernel {
                     r[0] * a + r[1] * b + (phik[0] * f0 + k[0] * f1),
                     r[2] * a + r[3] * b + (phik[1] * f0 + k[1] * f1),
                 ];
-                q[l].extend([once[0] + g1[0] * f1, twice[0] + g1[0] * f2]);
-                v[l].extend([once[1] + g1[1] * f1, twice[1] + g1[1] * f2]);
+                (q[l][m + 1], q[l][m + 2]) = (once[0] + g1[0] * f1, twice[0] + g1[0] * f2);
+                (v[l][m + 1], v[l][m + 2]) = (once[1] + g1[1] * f1, twice[1] + g1[1] * f2);
                 y[l] = twice;
             }
             m += 2;
@@ -310,11 +308,11 @@ impl Kernel {
             for l in 0..L {
                 let (f0, f1) = (f[l][m], f[l][m + 1]);
                 let [a, b] = y[l];
-                q[l].push(p[0] * a + p[1] * b + k[0] * f0 + g1[0] * f1);
-                v[l].push(p[2] * a + p[3] * b + k[1] * f0 + g1[1] * f1);
+                q[l][m + 1] = p[0] * a + p[1] * b + k[0] * f0 + g1[0] * f1;
+                v[l][m + 1] = p[2] * a + p[3] * b + k[1] * f0 + g1[1] * f1;
             }
         }
-        std::array::from_fn(|l| [q[l][q[l].len() - 1], v[l][v[l].len() - 1]])
+        std::array::from_fn(|l| [q[l][steps], v[l][steps]])
     }
 }
 
