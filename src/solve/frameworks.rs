@@ -17,7 +17,9 @@
 //! between nodes (see [`crate::solve::metrics`]). What remains is the linear interpolation of
 //! the footfall force, which attenuates a response component at ω by about (ωh)²/12;
 //! [`max_step`] caps the step so that this stays below [`FORCE_INTERPOLATION_TOLERANCE`]
-//! for the highest mode (the default 5 ms already does so up to 5.2 Hz).
+//! for the highest mode: the default 5 ms is kept up to 3.49 Hz, and a 5 Hz mode gets 3.5 ms. The
+//! estimate is for a response at resonance; the measured error at 5 ms on the Bumerang-like
+//! example (3.38 Hz) is 0.06 %, so the spec's 0.2 % holds with a margin of two or more.
 
 use serde::Serialize;
 
@@ -198,9 +200,8 @@ impl Analysed {
 }
 
 /// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep).
-/// `arm(section)` is the moment
-/// arm d of Eq. (18) at a response section (a walker's path position there; for crowds the
-/// centreline's offset from G).
+/// `arm(section)` is the moment arm d of Eq. (18) at a response section (a walker's path
+/// position there; for crowds the centreline's offset from G).
 pub fn analyse(
     deck: &Deck,
     modes: &[Mode],
@@ -217,9 +218,7 @@ pub fn analyse(
     let forces = modal_forces(deck, modes, footfalls, &grid, which);
     let (bending, coupled) = integrate_modes(modes, &grid, forces)?;
 
-    let times = &grid.times;
-    let mut modal_metrics = ModalMetrics::new(modes.len());
-    let mut scratch = Combined::default();
+    let mut metrics = ModalMetrics::new(modes.len());
     let mut factors = Vec::new();
     let mut results = Vec::new();
     for (r, response) in analysis.responses.iter().enumerate() {
@@ -234,110 +233,32 @@ pub fn analyse(
                 .map(|(j, mode)| mode_factors(deck, j, mode, z, arm(z), response))
                 .collect(),
         };
-        let mut coupled_metrics: Option<Vec<Metrics>> = None;
-        for &method in &analysis.methods {
-            let (histories, excluded, weights) = match method {
-                Method::Bending => {
-                    let excluded =
-                        excluded(modes, |j| bending[j].is_none(), Undefined::PureTorsion);
-                    let w: Vec<f64> = modes.iter().map(|m| m.phi_w[z]).collect();
-                    (&bending, excluded, vec![w; response.points.len()])
+        let mut section_results: Vec<MethodResult> = analysis
+            .methods
+            .iter()
+            .map(|&method| {
+                let (excluded, weights) =
+                    method_weights(method, modes, response, &section_factors, &bending);
+                let histories = if method == Method::Coupled {
+                    &coupled
+                } else {
+                    &bending
+                };
+                let undefined = method == Method::Factors && excluded.len() == modes.len();
+                let points = point_results(response, weights, |w| {
+                    (!undefined).then(|| metrics.of(&grid.times, method, histories, w))
+                });
+                MethodResult {
+                    method,
+                    response: r,
+                    section: z,
+                    excluded,
+                    points,
                 }
-                Method::Coupled => {
-                    let w = response
-                        .points
-                        .iter()
-                        .map(|p| {
-                            modes
-                                .iter()
-                                .map(|m| m.phi_w[z] + m.phi_theta[z] * p.e)
-                                .collect()
-                        })
-                        .collect();
-                    (&coupled, Vec::new(), w)
-                }
-                Method::Factors => {
-                    let excluded = section_factors
-                        .modes
-                        .iter()
-                        .filter_map(|f| match f.alpha_tors {
-                            Factor::Undefined { undefined } => Some(Exclusion {
-                                mode: f.mode,
-                                reason: undefined,
-                            }),
-                            Factor::Value(_) => None,
-                        })
-                        .collect();
-                    let w = (0..response.points.len())
-                        .map(|p| {
-                            section_factors
-                                .modes
-                                .iter()
-                                .zip(modes)
-                                .map(|(f, m)| match (f.alpha_tors, f.alpha_pos[p]) {
-                                    (Factor::Value(t), Factor::Value(pos)) => t * pos * m.phi_w[z],
-                                    _ => 0.0,
-                                })
-                                .collect()
-                        })
-                        .collect();
-                    (&bending, excluded, w)
-                }
-            };
-            let framework = usize::from(method == Method::Coupled);
-            let all_excluded = method == Method::Factors && excluded.len() == modes.len();
-            // Points with the same weights (every point of the bending method) share metrics.
-            let mut last: Option<(Vec<f64>, Metrics)> = None;
-            let points: Vec<PointResult> = response
-                .points
-                .iter()
-                .zip(weights)
-                .map(|(point, weights)| {
-                    let metrics = (!all_excluded).then(|| match &last {
-                        Some((w, m)) if *w == weights => *m,
-                        _ => {
-                            let m = modal_metrics.of(
-                                times,
-                                framework,
-                                histories,
-                                &weights,
-                                &mut scratch,
-                            );
-                            last = Some((weights.clone(), m));
-                            m
-                        }
-                    });
-                    PointResult {
-                        name: point.name.clone(),
-                        e: point.e,
-                        metrics,
-                        vs_coupled: None,
-                        weights,
-                    }
-                })
-                .collect();
-            if method == Method::Coupled {
-                coupled_metrics = Some(points.iter().filter_map(|p| p.metrics).collect());
-            }
-            results.push(MethodResult {
-                method,
-                response: r,
-                section: z,
-                excluded,
-                points,
-            });
-        }
-        // Factors beside coupled, as in the paper's Tables 4–6.
-        if let Some(reference) = coupled_metrics {
-            let first = results.len() - analysis.methods.len();
-            for result in &mut results[first..] {
-                if result.method == Method::Factors {
-                    for (point, reference) in result.points.iter_mut().zip(&reference) {
-                        point.vs_coupled = point.metrics.map(|m| m.relative_to(*reference));
-                    }
-                }
-            }
-        }
+            })
+            .collect();
+        compare_factors_with_coupled(&mut section_results);
+        results.extend(section_results);
         if runs(Method::Factors) {
             factors.push(section_factors);
         }
@@ -356,6 +277,116 @@ pub fn analyse(
             coupled: keep(coupled),
         },
     })
+}
+
+/// The modes a method leaves out at a response section, and each point's weights on the
+/// modal accelerations (see [`PointResult::weights`]).
+fn method_weights(
+    method: Method,
+    modes: &[Mode],
+    response: &crate::model::Response,
+    factors: &SectionFactors,
+    bending: &[Option<ModalResponse>],
+) -> (Vec<Exclusion>, Vec<Vec<f64>>) {
+    let z = response.section;
+    let per_point = |weight: &dyn Fn(&Mode, f64) -> f64| -> Vec<Vec<f64>> {
+        (response.points.iter())
+            .map(|point| modes.iter().map(|m| weight(m, point.e)).collect())
+            .collect()
+    };
+    match method {
+        // a_H = Σ φ_w,j(z) q̈_j, the same at every point.
+        Method::Bending => {
+            let excluded = (0..modes.len())
+                .filter(|&j| bending[j].is_none())
+                .map(|mode| Exclusion {
+                    mode,
+                    reason: Undefined::PureTorsion,
+                })
+                .collect();
+            (excluded, per_point(&|m, _| m.phi_w[z]))
+        }
+        // a_H = Σ (φ_w,j(z) + φ_θ,j(z) e_H) Q̈_j (Eq. 16–17).
+        Method::Coupled => (
+            Vec::new(),
+            per_point(&|m, e| m.phi_w[z] + m.phi_theta[z] * e),
+        ),
+        // a_H = Σ α_tors,j α_pos,j(H) φ_w,j(z) q̈_j, modes with undefined factors left out.
+        Method::Factors => {
+            let excluded = (factors.modes.iter())
+                .filter_map(|f| match f.alpha_tors {
+                    Factor::Undefined { undefined } => Some(Exclusion {
+                        mode: f.mode,
+                        reason: undefined,
+                    }),
+                    Factor::Value(_) => None,
+                })
+                .collect();
+            let weight = |p: usize, m: &Mode, j: usize| {
+                let f = &factors.modes[j];
+                match (f.alpha_tors, f.alpha_pos[p]) {
+                    (Factor::Value(t), Factor::Value(pos)) => t * pos * m.phi_w[z],
+                    _ => 0.0,
+                }
+            };
+            let weights = (0..response.points.len())
+                .map(|p| {
+                    modes
+                        .iter()
+                        .enumerate()
+                        .map(|(j, m)| weight(p, m, j))
+                        .collect()
+                })
+                .collect();
+            (excluded, weights)
+        }
+    }
+}
+
+/// The point results of one method at one section; points with the same weights (every point
+/// of the bending method) share one metrics computation.
+fn point_results(
+    response: &crate::model::Response,
+    weights: Vec<Vec<f64>>,
+    mut metrics: impl FnMut(&[f64]) -> Option<Metrics>,
+) -> Vec<PointResult> {
+    let mut last: Option<(Vec<f64>, Option<Metrics>)> = None;
+    response
+        .points
+        .iter()
+        .zip(weights)
+        .map(|(point, weights)| {
+            let metrics = match &last {
+                Some((w, m)) if *w == weights => *m,
+                _ => {
+                    let m = metrics(&weights);
+                    last = Some((weights.clone(), m));
+                    m
+                }
+            };
+            PointResult {
+                name: point.name.clone(),
+                e: point.e,
+                metrics,
+                vs_coupled: None,
+                weights,
+            }
+        })
+        .collect()
+}
+
+/// Sets the factor method's difference to the coupled one at each point, as in the paper's
+/// Tables 4–6, when both ran.
+fn compare_factors_with_coupled(results: &mut [MethodResult]) {
+    let Some(coupled) = results.iter().find(|r| r.method == Method::Coupled) else {
+        return;
+    };
+    let reference: Vec<Option<Metrics>> = coupled.points.iter().map(|p| p.metrics).collect();
+    for result in results.iter_mut().filter(|r| r.method == Method::Factors) {
+        for (point, reference) in result.points.iter_mut().zip(&reference) {
+            point.vs_coupled = point.metrics.zip(*reference).map(|(m, r)| m.relative_to(r));
+        }
+    }
 }
 
 /// Modal responses per mode: (bending, coupled), each `None` where its force is. A mode's two
@@ -389,14 +420,6 @@ fn integrate_modes(
         coupled.push(rc);
     }
     Ok((bending, coupled))
-}
-
-/// The modes for which `missing(j)` holds, excluded for `reason`.
-fn excluded(modes: &[Mode], missing: impl Fn(usize) -> bool, reason: Undefined) -> Vec<Exclusion> {
-    (0..modes.len())
-        .filter(|&j| missing(j))
-        .map(|mode| Exclusion { mode, reason })
-        .collect()
 }
 
 /// α_tors (Eq. 18) and α_pos per point (Eq. 19) of `mode` at section `z`.
@@ -523,23 +546,27 @@ impl History for Sum<'_> {
 struct ModalMetrics {
     /// Per framework (bending, coupled), per mode.
     single: [Vec<Option<Metrics>>; 2],
+    scratch: Combined,
 }
 
 impl ModalMetrics {
     fn new(modes: usize) -> Self {
         ModalMetrics {
             single: [vec![None; modes], vec![None; modes]],
+            scratch: Combined::default(),
         }
     }
 
+    /// The metrics of Σ_j `weights[j]` × `responses[j]`, the responses being `method`'s.
     fn of(
         &mut self,
         times: &[f64],
-        framework: usize,
+        method: Method,
         responses: &[Option<ModalResponse>],
         weights: &[f64],
-        scratch: &mut Combined,
     ) -> Metrics {
+        let framework = usize::from(method == Method::Coupled);
+        let scratch = &mut self.scratch;
         let terms: Vec<(usize, f64)> = weights
             .iter()
             .enumerate()
