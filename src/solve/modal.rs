@@ -182,3 +182,87 @@ impl Sampler {
         Some((first, &self.samples))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::testing::{sine_mode, uniform_deck};
+
+    /// Brute force: P_j(t) = Σ_i φ_w(s_i) P_i(t − t_i) and R_j with φ_θ d_i, per unit mass.
+    fn direct(deck: &Deck, mode: &Mode, footfalls: &[Footfall], t: f64) -> (f64, f64) {
+        let (mut p, mut r) = (0.0, 0.0);
+        for f in footfalls {
+            let force = Gait::new(f.pacing).force(f.weight, t - f.time);
+            let at = deck.locate(f.station);
+            p += at.of(&mode.phi_w) * force;
+            r += (at.of(&mode.phi_w) + at.of(&mode.phi_theta) * f.arm) * force;
+        }
+        (p / mode.modal_mass(deck), r / mode.coupled_modal_mass(deck))
+    }
+
+    #[test]
+    fn crowd_like_footfalls_on_a_uniform_grid_match_the_direct_sum() {
+        let deck = uniform_deck(30.0, 11, 900.0, 700.0, (-1.5, 1.5));
+        let mode = sine_mode(&deck, 2.5, 0.01, 0.2);
+        // Arbitrary times, pacings, weights, arms, out of order, some before the grid.
+        let footfalls: Vec<Footfall> = (0..60)
+            .map(|i| {
+                let x = i as f64;
+                Footfall {
+                    time: 9.5 + (x * 0.618_034).fract() * 4.0,
+                    station: (x * 0.414_214).fract() * 30.0,
+                    arm: (x * 0.732_05).fract() * 3.0 - 1.5,
+                    pacing: 1.5 + (x * 0.302_775).fract(),
+                    weight: 500.0 + 10.0 * x,
+                }
+            })
+            .collect();
+        let grid = TimeGrid::uniform(10.0, 14.0, 0.004);
+        let both = Frameworks {
+            bending: true,
+            coupled: true,
+        };
+        let forces = modal_forces(&deck, std::slice::from_ref(&mode), &footfalls, &grid, both);
+        let (p, r) = (
+            forces.bending[0].as_ref().unwrap(),
+            forces.coupled[0].as_ref().unwrap(),
+        );
+        let scale = p.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (n, &t) in grid.times.iter().enumerate() {
+            let (dp, dr) = direct(&deck, &mode, &footfalls, t);
+            assert!(
+                (p[n] - dp).abs() < 1e-10 * scale,
+                "P at {t}: {} vs {dp}",
+                p[n]
+            );
+            assert!(
+                (r[n] - dr).abs() < 1e-10 * scale,
+                "R at {t}: {} vs {dr}",
+                r[n]
+            );
+        }
+    }
+
+    #[test]
+    fn a_pure_torsion_mode_has_no_bending_force() {
+        let deck = uniform_deck(10.0, 3, 900.0, 700.0, (-1.5, 1.5));
+        let mut mode = sine_mode(&deck, 2.5, 0.01, 0.0);
+        mode.phi_theta = mode.phi_w.clone();
+        mode.phi_w = vec![0.0; 3];
+        let footfall = Footfall {
+            time: 0.0,
+            station: 5.0,
+            arm: 1.0,
+            pacing: 2.0,
+            weight: 700.0,
+        };
+        let grid = TimeGrid::uniform(0.0, 1.0, 0.01);
+        let both = Frameworks {
+            bending: true,
+            coupled: true,
+        };
+        let forces = modal_forces(&deck, &[mode], &[footfall], &grid, both);
+        assert!(forces.bending[0].is_none());
+        assert!(forces.coupled[0].as_ref().unwrap().iter().any(|&r| r > 0.0));
+    }
+}

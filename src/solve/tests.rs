@@ -646,3 +646,26 @@ fn a_sweep_is_one_job_per_offset_and_results_do_not_depend_on_threads() {
         .collect();
     assert!(at_c.windows(2).all(|p| p[1] > p[0]), "{at_c:?}");
 }
+
+#[test]
+fn the_uniform_grid_path_for_crowds_agrees_with_the_corner_grid() {
+    // The same footfalls through the crowd path (force sampled on a uniform grid, corners off
+    // the grid) converge to the corner-grid result.
+    let (deck, mode) = span(0.12);
+    let w = walker(&deck, "w", 65.0, 1.34, Path::Offset(1.2));
+    let walk = walk(&deck, &w, &WalkPath::Offset(1.2));
+    let an = analysis(10, &POINTS, 0.005);
+    let modes = [mode];
+    let run_on = |grid| {
+        let a = frameworks::analyse(&deck, &modes, &an, &walk.footfalls, grid, |_| 1.2).unwrap();
+        a.results[1].points[2].metrics.unwrap()
+    };
+    let corner = run_on(grid::TimeGrid::for_footfalls(
+        &walk.footfalls,
+        0.0,
+        walk.duration,
+        0.005,
+    ));
+    let uniform = run_on(grid::TimeGrid::uniform(0.0, walk.duration, 0.001));
+    assert_metrics_close(uniform, corner, 2e-3, "uniform 1 ms vs corners 5 ms");
+}
