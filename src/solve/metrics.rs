@@ -43,18 +43,6 @@ impl Metrics {
             peak_displacement: rel(self.peak_displacement, reference.peak_displacement),
         }
     }
-
-    /// Whether every metric is finite.
-    pub fn is_finite(&self) -> bool {
-        [
-            self.peak_accel,
-            self.rms_accel,
-            self.peak_velocity,
-            self.peak_displacement,
-        ]
-        .iter()
-        .all(|x| x.is_finite())
-    }
 }
 
 /// Length of the RMS window, s.
