@@ -4,7 +4,10 @@
 //! assessment only ever filters and compares, so it works on this table instead and never
 //! touches solver internals.
 
-use crate::model::{Method, Metric, Stat};
+use crate::model::{Method, Metric, Scenario, Stat};
+use crate::solve::JobResult;
+use crate::solve::frameworks::MethodResult;
+use crate::solve::metrics::Metrics;
 
 /// Which realisation of a load case a row belongs to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -69,4 +72,66 @@ pub struct Observation {
     pub point: usize,
     pub metric: Metric,
     pub value: Value,
+}
+
+/// The rows of every solver result, in result order.
+pub fn collect(scenario: &Scenario, results: &[JobResult]) -> Vec<Observation> {
+    let mut rows = Vec::new();
+    for result in results {
+        match result {
+            JobResult::Walker(w) => {
+                let variant = Variant::Walker { offset: w.offset };
+                for r in &w.analysed.results {
+                    let undefined = || Value::Undefined {
+                        reason: excluded_reason(scenario, r),
+                    };
+                    for (point, p) in r.points.iter().enumerate() {
+                        for metric in METRICS {
+                            let value = p
+                                .metrics
+                                .map_or_else(undefined, |m| Value::Walker(metric_of(&m, metric)));
+                            rows.push(Observation {
+                                case: w.case,
+                                variant,
+                                method: r.method,
+                                response: r.response,
+                                point,
+                                metric,
+                                value,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    rows
+}
+
+/// Every metric, in report order.
+pub const METRICS: [Metric; 4] = [
+    Metric::PeakAccel,
+    Metric::RmsAccel,
+    Metric::PeakVelocity,
+    Metric::PeakDisplacement,
+];
+
+/// One metric of a set.
+pub fn metric_of<T: Copy>(m: &Metrics<T>, metric: Metric) -> T {
+    match metric {
+        Metric::PeakAccel => m.peak_accel,
+        Metric::RmsAccel => m.rms_accel,
+        Metric::PeakVelocity => m.peak_velocity,
+        Metric::PeakDisplacement => m.peak_displacement,
+    }
+}
+
+/// Why a method has no value at a section: its left-out modes and their reasons.
+fn excluded_reason(scenario: &Scenario, r: &MethodResult) -> String {
+    let reasons: Vec<String> = r
+        .excluded
+        .iter()
+        .map(|x| format!("{}: {}", scenario.modes[x.mode].name, x.reason.message()))
+        .collect();
+    reasons.join("; ")
 }

@@ -75,7 +75,7 @@ pub struct FactorReport {
     pub alpha_pos: Ordered<f64>,
     /// Why the factors are undefined (φ_w = 0 at the section), if they are.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub undefined: Option<String>,
+    pub undefined: Option<&'static str>,
 }
 
 /// One method's responses at one section.
@@ -85,9 +85,18 @@ pub struct MethodReport<V> {
     pub method: &'static str,
     pub section: String,
     pub points: Ordered<PointReport<V>>,
-    /// Why this method has no values here (factors where φ_w = 0), if it has none.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub undefined: Option<String>,
+    /// Modes this method leaves out here and why (bending: pure torsion modes; factors:
+    /// modes whose factors are undefined at the section). A point's values are `null` when
+    /// every mode is left out.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub excluded_modes: Vec<ExcludedMode>,
+}
+
+/// A mode a method leaves out at a section.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExcludedMode {
+    pub mode: String,
+    pub reason: &'static str,
 }
 
 /// The metrics at one point, SI units. Walkers give numbers, crowds statistics.

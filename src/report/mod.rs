@@ -1,5 +1,6 @@
 //! Reports: one serialisable [`Report`] rendered as text, JSON or Markdown.
 
+mod build;
 mod contents;
 mod format;
 pub mod markdown;
@@ -8,6 +9,7 @@ mod ordered;
 mod table;
 pub mod text;
 
+pub use build::build;
 pub use contents::*;
 pub use format::Format;
 pub use ordered::{Ordered, round};

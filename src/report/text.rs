@@ -147,8 +147,11 @@ fn walker_table(report: &Report, section: &str) -> String {
             cells.extend(point_names.iter().map(|p| value(p, |x| x.peak_accel)));
             cells.extend(point_names.iter().map(|p| value(p, |x| x.rms_accel)));
             cells.push(vs_coupled(r, coupled).map_or(String::new(), percent));
-            if let Some(why) = &r.undefined {
-                notes.push(format!("{label}, {} at {section}: {why}", r.method));
+            for x in &r.excluded_modes {
+                notes.push(format!(
+                    "{label}, {} at {section}: {} left out, {}",
+                    r.method, x.mode, x.reason
+                ));
             }
             table.row(cells);
         }

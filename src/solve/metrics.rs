@@ -22,6 +22,18 @@ pub struct Metrics<T = f64> {
     pub peak_displacement: T,
 }
 
+impl<T> Metrics<T> {
+    /// Applies `f` to every metric.
+    pub fn map<U>(self, f: impl Fn(T) -> U) -> Metrics<U> {
+        Metrics {
+            peak_accel: f(self.peak_accel),
+            rms_accel: f(self.rms_accel),
+            peak_velocity: f(self.peak_velocity),
+            peak_displacement: f(self.peak_displacement),
+        }
+    }
+}
+
 impl Metrics {
     /// Every metric multiplied by `factor` ≥ 0 (they are all positively homogeneous).
     pub fn scaled(self, factor: f64) -> Metrics {

@@ -1,0 +1,223 @@
+//! Building the [`Report`] from the scenario, the solver results and the assessment: names
+//! instead of indices, SI units, numbers rounded once here so every format agrees.
+
+use super::contents::*;
+use super::ordered::round;
+use crate::assess::Assessment;
+use crate::assess::observations::metric_of;
+use crate::assess::rules::registry;
+use crate::model::{Metric, Op, Scenario, Stat};
+use crate::solve::JobResult;
+use crate::solve::frameworks::{Analysed, Factor, MethodResult, SectionFactors};
+use crate::solve::metrics::Metrics;
+
+/// The report of one scenario, named `name` (its file stem).
+pub fn build(
+    name: &str,
+    scenario: &Scenario,
+    results: &[JobResult],
+    assessment: &Assessment,
+) -> Report {
+    Report {
+        schema: SCHEMA,
+        scenario: name.to_owned(),
+        title: scenario.title.clone(),
+        modes: scenario
+            .modes
+            .iter()
+            .map(|m| ModeReport {
+                name: m.name.clone(),
+                frequency_hz: round(m.frequency),
+                damping_ratio: round(m.damping),
+                modal_mass_kg: round(m.modal_mass(&scenario.deck)),
+                modal_mass_coupled_kg: round(m.coupled_modal_mass(&scenario.deck)),
+            })
+            .collect(),
+        cases: results.iter().map(|r| case(scenario, r)).collect(),
+        checks: checks(scenario, assessment),
+        findings: findings(assessment),
+        verdict: VerdictReport {
+            outcome: assessment.verdict.outcome,
+            reasons: assessment.verdict.reasons.clone(),
+        },
+    }
+}
+
+fn case(scenario: &Scenario, result: &JobResult) -> CaseReport {
+    match result {
+        JobResult::Walker(w) => CaseReport::Pedestrian(WalkerReport {
+            case: w.name.clone(),
+            offset_m: w.offset.map(round),
+            pacing_hz: round(w.pacing),
+            step_length_m: round(w.step_length),
+            dlf_extrapolated: w.dlf.extrapolated,
+            factors: w
+                .analysed
+                .factors
+                .iter()
+                .flat_map(|f| factors(scenario, f))
+                .collect(),
+            results: w
+                .analysed
+                .results
+                .iter()
+                .map(|r| method(scenario, r, |m| m.map(|m| m.map(round))))
+                .collect(),
+            histories: histories(scenario, &w.analysed),
+        }),
+    }
+}
+
+/// One [`FactorReport`] per mode at a response section.
+fn factors(scenario: &Scenario, f: &SectionFactors) -> Vec<FactorReport> {
+    let points = &scenario.analysis.responses[f.response].points;
+    f.modes
+        .iter()
+        .map(|m| {
+            let undefined = match m.alpha_tors {
+                Factor::Undefined { undefined } => Some(undefined.message()),
+                Factor::Value(_) => None,
+            };
+            FactorReport {
+                section: scenario.deck.sections[f.section].name.clone(),
+                mode: scenario.modes[m.mode].name.clone(),
+                alpha_tors: m.alpha_tors.value().map(round),
+                alpha_pos: points
+                    .iter()
+                    .zip(&m.alpha_pos)
+                    .filter_map(|(p, a)| a.value().map(|v| (p.name.clone(), round(v))))
+                    .collect(),
+                undefined,
+            }
+        })
+        .collect()
+}
+
+/// A method's points; `values` turns the solver's metrics into the report's values.
+fn method<V: Copy>(
+    scenario: &Scenario,
+    r: &MethodResult,
+    values: impl Fn(Option<Metrics>) -> Option<Metrics<V>>,
+) -> MethodReport<V> {
+    MethodReport {
+        method: r.method.keyword(),
+        section: scenario.deck.sections[r.section].name.clone(),
+        points: r
+            .points
+            .iter()
+            .map(|p| {
+                let m = values(p.metrics);
+                let pick = |metric| m.as_ref().map(|m| metric_of(m, metric));
+                let point = PointReport {
+                    e_m: round(p.e),
+                    peak_accel: pick(Metric::PeakAccel),
+                    rms_accel: pick(Metric::RmsAccel),
+                    peak_velocity: pick(Metric::PeakVelocity),
+                    peak_displacement: pick(Metric::PeakDisplacement),
+                    peak_accel_vs_coupled: p.vs_coupled.and_then(|d| d.peak_accel).map(round),
+                };
+                (p.name.clone(), point)
+            })
+            .collect(),
+        excluded_modes: r
+            .excluded
+            .iter()
+            .map(|x| ExcludedMode {
+                mode: scenario.modes[x.mode].name.clone(),
+                reason: x.reason.message(),
+            })
+            .collect(),
+    }
+}
+
+/// Every point's acceleration history, for plots.
+fn histories(scenario: &Scenario, analysed: &Analysed) -> Vec<History> {
+    analysed
+        .results
+        .iter()
+        .flat_map(|r| {
+            r.points.iter().map(move |p| History {
+                method: r.method.keyword(),
+                section: scenario.deck.sections[r.section].name.clone(),
+                point: p.name.clone(),
+                time: analysed.histories.times.clone(),
+                accel: analysed.accel_history(r, p),
+            })
+        })
+        .collect()
+}
+
+fn checks(scenario: &Scenario, assessment: &Assessment) -> Vec<CheckReport> {
+    assessment
+        .checks
+        .iter()
+        .map(|c| {
+            let check = &scenario.checks[c.check];
+            CheckReport {
+                name: check.name.clone(),
+                outcome: c.outcome,
+                stat: stat_keyword(check.stat),
+                metric: metric_keyword(check.metric),
+                op: op_keyword(check.op),
+                value: c.value.map(round),
+                limit: round(check.limit),
+                unit: unit(check.metric),
+                margin_percent: c.margin_percent.map(round),
+                governing: c.governing.clone(),
+                reason: c.reason.clone(),
+            }
+        })
+        .collect()
+}
+
+fn findings(assessment: &Assessment) -> Vec<FindingReport> {
+    assessment
+        .findings
+        .iter()
+        .map(|f| FindingReport {
+            code: f.code,
+            set: registry::rule(f.code).map_or("", |r| r.set),
+            outcome: f.outcome,
+            message: f.message.clone(),
+            value: f.value.map(round),
+            limit: f.limit.map(round),
+            governing: f.governing.clone(),
+        })
+        .collect()
+}
+
+fn stat_keyword(stat: Stat) -> &'static str {
+    match stat {
+        Stat::Mean => "mean",
+        Stat::Sd => "sd",
+        Stat::P95 => "p95",
+        Stat::Max => "max",
+    }
+}
+
+fn metric_keyword(metric: Metric) -> &'static str {
+    match metric {
+        Metric::PeakAccel => "peak_accel",
+        Metric::RmsAccel => "rms_accel",
+        Metric::PeakVelocity => "peak_velocity",
+        Metric::PeakDisplacement => "peak_displacement",
+    }
+}
+
+fn op_keyword(op: Op) -> &'static str {
+    match op {
+        Op::Lt => "<",
+        Op::Le => "<=",
+        Op::Gt => ">",
+        Op::Ge => ">=",
+    }
+}
+
+/// The SI unit of a metric.
+fn unit(metric: Metric) -> &'static str {
+    match metric {
+        Metric::PeakAccel | Metric::RmsAccel => "m/s²",
+        Metric::PeakVelocity => "m/s",
+        Metric::PeakDisplacement => "m",
+    }
+}
