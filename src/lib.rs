@@ -12,16 +12,25 @@
 //! 1. [`syntax::parse`]: text → [`syntax::ast::File`], every node with its byte span.
 //! 2. [`model::check`]: syntax tree → [`model::Checked`]`<`[`model::Scenario`]`>` in SI units,
 //!    or every [`diag::Diagnostic`] of the file. [`load`] runs steps 1 and 2 on a file.
-//! 3. [`solve`]: load models, modal integration and the frameworks.
-//! 4. [`assess`]: user checks and design-code rules.
+//! 3. [`plan::plan`]: load cases → independent [`plan::Job`]s, each with its own seed.
+//! 4. [`solve::run`]: jobs → [`solve::JobResult`]s (load models, modal integration, the
+//!    bending / coupled / factor frameworks), in job order whatever the thread count.
+//! 5. [`assess::assess`]: user checks and design-code rules → [`assess::Assessment`], a
+//!    verdict with its reasons.
+//! 6. [`report::build`] → [`report::Report`], rendered by [`report::render`] as text, JSON
+//!    or Markdown.
 //!
-//! [`syntax::fmt::format`] prints a syntax tree back in the canonical layout (`fbs fmt`).
+//! [`syntax::fmt::format`] prints a syntax tree back in the canonical layout (`fbs fmt`);
+//! [`config`] reads `fbs.toml`.
 
 pub mod assess;
 pub mod cli;
+pub mod config;
 pub mod diag;
 mod load;
 pub mod model;
+pub mod plan;
+pub mod report;
 pub mod solve;
 pub mod source;
 pub mod summary;
