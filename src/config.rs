@@ -22,13 +22,15 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use miette::{Diagnostic, NamedSource, SourceSpan};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
+use crate::Failure;
 use crate::assess::rules::registry;
 use crate::assess::rules::selection::Layer;
+use crate::diag::{Code, Diagnostic, Problem, did_you_mean, suggest};
 use crate::report::Format;
+use crate::source::{SourceId, Sources, Span, read_text};
 
 /// The file name looked for.
 pub const FILE_NAME: &str = "fbs.toml";
@@ -44,68 +46,40 @@ pub struct Config {
     pub rules: Layer,
 }
 
-/// A mistake in `fbs.toml`, at its location.
-#[derive(Debug, Clone, thiserror::Error, Diagnostic)]
-#[error("{message}")]
-#[diagnostic(code(fbs::config))]
-pub struct ConfigError {
-    message: String,
-    #[source_code]
-    source_code: NamedSource<String>,
-    #[label("{label}")]
-    span: SourceSpan,
-    label: String,
-    #[help]
-    help: Option<String>,
-}
-
-/// Every error of one `fbs.toml`.
-#[derive(Debug, Clone, thiserror::Error, Diagnostic)]
-#[error("invalid {}", path.display())]
-pub struct ConfigErrors {
-    path: PathBuf,
-    #[related]
-    pub errors: Vec<ConfigError>,
-}
-
-/// The nearest `fbs.toml` in `dir` or one of its ancestors.
+/// The nearest `fbs.toml` in `dir` or one of its ancestors (give a canonical `dir` to walk
+/// past the current folder).
 pub fn find(dir: &Path) -> Option<PathBuf> {
     dir.ancestors()
         .map(|d| d.join(FILE_NAME))
         .find(|candidate| candidate.is_file())
 }
 
-/// Reads and validates an `fbs.toml`; `display_name` is how errors name the file.
-pub fn load(path: &Path, display_name: &str) -> Result<Config, ConfigErrors> {
-    let fail = |errors| ConfigErrors {
-        path: path.to_owned(),
-        errors,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let source = NamedSource::new(display_name, String::new());
-        fail(vec![error(
-            &source,
-            0..0,
-            format!("cannot read the file: {e}"),
-            "",
-            None,
-        )])
+/// Reads and validates an `fbs.toml`; `shown` is how diagnostics name the file.
+pub fn load(path: &Path, shown: &str) -> Result<Config, Failure> {
+    let text = read_text(path).map_err(|e| Failure {
+        sources: Sources::in_memory(shown, String::new()),
+        diagnostics: vec![e.problem(shown, false).at(SourceId::SCENARIO, Span::at(0))],
     })?;
     let base = path.parent().unwrap_or(Path::new("."));
-    parse(&text, display_name, base).map_err(fail)
+    parse(&text, base).map_err(|diagnostics| Failure {
+        sources: Sources::in_memory(shown, text),
+        diagnostics,
+    })
 }
 
-/// Validates the text of an `fbs.toml` whose folder is `base`.
-pub fn parse(text: &str, display_name: &str, base: &Path) -> Result<Config, Vec<ConfigError>> {
-    let source = NamedSource::new(display_name, text.to_owned());
+/// Validates the text of an `fbs.toml` whose folder is `base`: every error, in reading order.
+pub fn parse(text: &str, base: &Path) -> Result<Config, Vec<Diagnostic>> {
     let root = DeTable::parse(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        vec![error(&source, span, e.message().to_owned(), "here", None)]
+        let problem = Problem::new(
+            Code::Syntax,
+            format!("fbs.toml is not valid TOML: {}", e.message()),
+            "here",
+            "see https://toml.io for the syntax; fbs.toml holds [report] and [rules] tables",
+        );
+        vec![at(problem, span)]
     })?;
-    let mut reader = Reader {
-        source: &source,
-        errors: Vec::new(),
-    };
+    let mut reader = Reader { errors: Vec::new() };
     let mut config = Config::default();
     for (key, value) in root.get_ref() {
         match key.get_ref().as_ref() {
@@ -118,63 +92,53 @@ pub fn parse(text: &str, display_name: &str, base: &Path) -> Result<Config, Vec<
         Ok(config)
     } else {
         // TOML tables iterate in key order; report in reading order.
-        reader.errors.sort_by_key(|e| e.span.offset());
+        reader.errors.sort_by_key(|e| e.span.range().start);
         Err(reader.errors)
     }
 }
 
-fn error(
-    source: &NamedSource<String>,
-    span: Range<usize>,
-    message: String,
-    label: &str,
-    help: Option<String>,
-) -> ConfigError {
-    ConfigError {
-        message,
-        source_code: source.clone(),
-        span: span.into(),
-        label: label.to_owned(),
-        help,
-    }
+fn at(problem: Problem, span: Range<usize>) -> Diagnostic {
+    problem.at(SourceId::SCENARIO, Span::new(span.start, span.end))
 }
 
 /// Walks the spanned TOML tree, collecting every error.
-struct Reader<'a> {
-    source: &'a NamedSource<String>,
-    errors: Vec<ConfigError>,
+struct Reader {
+    errors: Vec<Diagnostic>,
 }
 
 type Value<'i> = Spanned<DeValue<'i>>;
 
-impl Reader<'_> {
-    fn push(&mut self, span: Range<usize>, message: String, label: &str, help: Option<String>) {
-        self.errors
-            .push(error(self.source, span, message, label, help));
+impl Reader {
+    fn push(&mut self, span: Range<usize>, problem: Problem) {
+        self.errors.push(at(problem, span));
     }
 
     fn unknown_key(&mut self, key: &Spanned<std::borrow::Cow<str>>, name: &str, known: &[&str]) {
-        let help = match did_you_mean(name, known.iter().copied()) {
-            Some(s) => format!("did you mean `{s}`? Known keys here: {}", known.join(", ")),
-            None => format!("known keys here: {}", known.join(", ")),
-        };
-        self.push(
-            key.span(),
+        let help = did_you_mean(name, "the keys here", known.iter().copied());
+        let problem = Problem::new(
+            Code::ConfigKey,
             format!("unknown key `{name}`"),
             "not a setting of fbs",
-            Some(help),
+            help,
         );
+        self.push(key.span(), problem);
+    }
+
+    fn wrong_type(&mut self, value: &Value, what: &str, expected: &str) {
+        let found = value.get_ref().type_str();
+        let problem = Problem::new(
+            Code::ConfigValue,
+            format!("`{what}` must be {expected}, found {found}"),
+            format!("expected {expected}"),
+            format!("write `{what}` as {expected}"),
+        );
+        self.push(value.span(), problem);
     }
 
     fn table<'v, 'i>(&mut self, value: &'v Value<'i>, what: &str) -> Option<&'v DeTable<'i>> {
         let table = value.get_ref().as_table();
         if table.is_none() {
-            self.push(
-                value.span(),
-                format!("`{what}` must be a table"),
-                "expected a table",
-                None,
-            );
+            self.wrong_type(value, what, "a table");
         }
         table
     }
@@ -182,13 +146,7 @@ impl Reader<'_> {
     fn string<'v>(&mut self, value: &'v Value, what: &str) -> Option<&'v str> {
         let s = value.get_ref().as_str();
         if s.is_none() {
-            let found = value.get_ref().type_str();
-            self.push(
-                value.span(),
-                format!("`{what}` must be a string, found {found}"),
-                "expected a string",
-                None,
-            );
+            self.wrong_type(value, what, "a string");
         }
         s
     }
@@ -196,12 +154,7 @@ impl Reader<'_> {
     /// A list of strings, each with its span.
     fn strings<'v>(&mut self, value: &'v Value, what: &str) -> Vec<(&'v str, Range<usize>)> {
         let Some(items) = value.get_ref().as_array() else {
-            self.push(
-                value.span(),
-                format!("`{what}` must be a list of strings"),
-                "expected a list",
-                None,
-            );
+            self.wrong_type(value, what, "a list of strings");
             return Vec::new();
         };
         items
@@ -223,19 +176,23 @@ impl Reader<'_> {
                             Some(f) if !formats.contains(&f) => formats.push(f),
                             Some(_) => self.push(
                                 span,
-                                format!("`{word}` is listed twice"),
-                                "again here",
-                                None,
+                                Problem::new(
+                                    Code::ConfigValue,
+                                    format!("`{word}` is listed twice"),
+                                    "again here",
+                                    "list each format once",
+                                ),
                             ),
                             None => {
-                                let known: Vec<&str> =
-                                    Format::ALL.iter().map(|f| f.keyword()).collect();
-                                self.push(
-                                    span,
+                                let known = Format::ALL.map(Format::keyword);
+                                let help = did_you_mean(word, "the formats", known);
+                                let problem = Problem::new(
+                                    Code::ConfigValue,
                                     format!("unknown report format `{word}`"),
                                     "not a format",
-                                    Some(format!("formats are {}", known.join(", "))),
+                                    help,
                                 );
+                                self.push(span, problem);
                             }
                         }
                     }
@@ -255,7 +212,7 @@ impl Reader<'_> {
         let Some(table) = self.table(value, "rules") else {
             return;
         };
-        let sets: Vec<&str> = registry::SETS.iter().map(|s| s.name).collect();
+        let sets = registry::SETS.iter().map(|s| s.name);
         let known: Vec<&str> = ["select", "extend-select", "ignore"]
             .into_iter()
             .chain(sets)
@@ -281,16 +238,17 @@ impl Reader<'_> {
         let mut out = Vec::new();
         for (selector, span) in self.strings(value, what) {
             if registry::select(selector).is_empty() {
-                let help = match did_you_mean(selector, registry::selectors()) {
+                let help = match suggest(selector, registry::selectors()) {
                     Some(s) => format!("did you mean `{s}`? `fbs rules` lists every rule"),
                     None => "a selector is a rule set, a rule code or a code prefix; `fbs rules` lists them".into(),
                 };
-                self.push(
-                    span,
+                let problem = Problem::new(
+                    Code::UnknownRule,
                     format!("unknown rule selector `{selector}`"),
                     "no rule matches",
-                    Some(help),
+                    help,
                 );
+                self.push(span, problem);
             } else {
                 out.push(selector.to_owned());
             }
@@ -307,48 +265,43 @@ impl Reader<'_> {
         for (key, value) in table {
             let name = key.get_ref().as_ref();
             let Some(spec) = set.options.iter().find(|o| o.key == name) else {
-                if keys.is_empty() {
-                    self.push(
-                        key.span(),
-                        format!("`{}` takes no options", set.name),
-                        "unknown option",
-                        None,
-                    );
+                let help = if keys.is_empty() {
+                    format!("`{}` has no options; remove the table", set.name)
                 } else {
-                    self.unknown_key(key, name, &keys);
-                }
+                    did_you_mean(name, "its options", keys.iter().copied())
+                };
+                let problem = Problem::new(
+                    Code::UnknownOption,
+                    format!("`{}` has no option `{name}`", set.name),
+                    "unknown option",
+                    help,
+                );
+                self.push(key.span(), problem);
                 continue;
             };
             let Some(v) = self.string(value, name) else {
                 continue;
             };
-            if spec.values.contains(&v) {
-                out.push((name.to_owned(), v.to_owned()));
-            } else {
-                self.push(
-                    value.span(),
-                    format!("`{v}` is not a {} {name}", set.name),
-                    "unknown value",
-                    Some(format!("write one of {}", spec.values.join(", "))),
-                );
+            match spec
+                .values
+                .iter()
+                .find(|known| known.eq_ignore_ascii_case(v))
+            {
+                Some(known) => out.push((name.to_owned(), (*known).to_owned())),
+                None => {
+                    let help = did_you_mean(v, "the values", spec.values.iter().copied());
+                    let problem = Problem::new(
+                        Code::UnknownOption,
+                        format!("`{v}` is not a {} {name}", set.name),
+                        "unknown value",
+                        help,
+                    );
+                    self.push(value.span(), problem);
+                }
             }
         }
         out
     }
-}
-
-/// The closest known word, if it is close enough to be a plausible typo.
-fn did_you_mean<'a>(word: &str, known: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    known
-        .map(|k| {
-            (
-                strsim::jaro_winkler(&word.to_lowercase(), &k.to_lowercase()),
-                k,
-            )
-        })
-        .filter(|(score, _)| *score > 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(_, k)| k)
 }
 
 #[cfg(test)]
@@ -356,11 +309,11 @@ mod tests {
     use super::*;
 
     fn parse_ok(text: &str) -> Config {
-        parse(text, "fbs.toml", Path::new("/project")).expect("valid")
+        parse(text, Path::new("/project")).expect("valid")
     }
 
     fn messages(text: &str) -> Vec<String> {
-        parse(text, "fbs.toml", Path::new("/p"))
+        parse(text, Path::new("/p"))
             .expect_err("invalid")
             .iter()
             .map(|e| e.message.clone())
@@ -401,10 +354,10 @@ mod tests {
     #[test]
     fn every_mistake_is_reported_at_its_place() {
         let text = "[report]\nformat = [\"json\"]\n[rules]\nselect = [\"setar\"]\n[rules.setra]\nclass = \"V\"\n[lint]\n";
-        let errors = parse(text, "fbs.toml", Path::new("/p")).unwrap_err();
+        let errors = parse(text, Path::new("/p")).unwrap_err();
         let found: Vec<(&str, usize)> = errors
             .iter()
-            .map(|e| (e.message.as_str(), e.span.offset()))
+            .map(|e| (e.message.as_str(), e.span.range().start))
             .collect();
         assert_eq!(
             found,
@@ -419,24 +372,30 @@ mod tests {
             ]
         );
         assert_eq!(
-            errors[0].help.as_deref().unwrap().split('?').next(),
+            errors[0].help.split('?').next(),
             Some("did you mean `formats`")
         );
-        assert!(errors[1].help.as_deref().unwrap().contains("`setra`"));
+        assert!(errors[1].help.contains("`setra`"));
+        let codes: Vec<&str> = errors.iter().map(|e| e.code.id()).collect();
+        assert_eq!(codes, ["E170", "E125", "E126", "E170"]);
     }
 
     #[test]
     fn wrong_types_and_toml_syntax_errors_have_locations() {
         assert_eq!(
             messages("[report]\nformats = \"json\"\n"),
-            ["`formats` must be a list of strings"]
+            ["`formats` must be a list of strings, found string"]
         );
-        assert_eq!(messages("rules = 3\n"), ["`rules` must be a table"]);
-        let syntax = parse("[report\n", "fbs.toml", Path::new("/p")).unwrap_err();
+        assert_eq!(
+            messages("rules = 3\n"),
+            ["`rules` must be a table, found integer"]
+        );
+        let syntax = parse("[report\n", Path::new("/p")).unwrap_err();
         assert_eq!(syntax.len(), 1);
+        assert_eq!(syntax[0].code, Code::Syntax);
         assert_eq!(
             messages("[rules.en1990]\nx = \"1\"\n"),
-            ["`en1990` takes no options"]
+            ["`en1990` has no option `x`"]
         );
         assert_eq!(
             messages("[report]\nformats = [\"json\", \"json\"]\n"),

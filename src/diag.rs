@@ -93,10 +93,14 @@ pub enum Code {
     CsvHeader,
     /// E162: a CSV cell that is not a number.
     CsvCell,
+    /// E170: a key that `fbs.toml` does not know.
+    ConfigKey,
+    /// E171: a value in `fbs.toml` of the wrong type, or not one of the accepted values.
+    ConfigValue,
 }
 
 impl Code {
-    pub const ALL: [Code; 39] = [
+    pub const ALL: [Code; 41] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -136,6 +140,8 @@ impl Code {
         Code::PathEscapes,
         Code::CsvHeader,
         Code::CsvCell,
+        Code::ConfigKey,
+        Code::ConfigValue,
     ];
 
     /// The code as shown, e.g. `E111`.
@@ -180,6 +186,8 @@ impl Code {
             Code::PathEscapes => "E160",
             Code::CsvHeader => "E161",
             Code::CsvCell => "E162",
+            Code::ConfigKey => "E170",
+            Code::ConfigValue => "E171",
         }
     }
 }

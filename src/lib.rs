@@ -29,6 +29,7 @@ pub mod config;
 pub mod diag;
 mod load;
 pub mod model;
+pub mod pipeline;
 pub mod plan;
 pub mod report;
 pub mod solve;

@@ -1,8 +1,9 @@
 //! The `fbs` command line: one function per subcommand, sharing how scenarios are loaded and
 //! how diagnostics are printed.
 //!
-//! Exit status: 0 all well, 1 `fmt --check` found a file to reformat, 2 an invalid scenario
-//! or command line, 3 an internal error (a bug).
+//! Exit status: 0 all well, 1 a check or rule failed or was inconclusive (`run`) or
+//! `fmt --check` found a file to reformat, 2 an invalid scenario, `fbs.toml` or command line,
+//! 3 an internal error (a bug).
 //!
 //! A new subcommand is a variant of `Command` with its own `Args` struct and one function
 //! returning an [`Exit`]; it reads scenarios with [`crate::load`] (exactly what `check` does)
@@ -13,6 +14,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+
+mod rules;
+mod run;
 
 use crate::diag::Style;
 use crate::source::Sources;
@@ -44,10 +48,14 @@ impl From<Exit> for ExitCode {
     long_about = "Footbridge vibration serviceability from one scenario file.\n\n\
         A `.fbs` scenario describes the deck's cross-sections, its vertical modes (with their\n\
         torsional part), pedestrian load cases, the analysis wanted and the checks the\n\
-        footbridge must satisfy. `fbs check` validates every unit, name and value and shows\n\
-        what fbs understood; `fbs fmt` keeps scenarios in one tidy layout.",
-    after_help = "Exit status: 0 all well, 1 a file would be reformatted, 2 an invalid scenario\n\
-        or command line (nothing was run), 3 an internal error (a bug in fbs).\n\
+        footbridge must satisfy. `fbs run` computes the responses with the bending-only,\n\
+        coupled bending-torsion and multiplication-factor methods and reports pass or fail;\n\
+        `fbs check` validates every unit, name and value and shows what fbs understood;\n\
+        `fbs fmt` keeps scenarios in one tidy layout; `fbs rules` and `fbs explain` document\n\
+        the built-in design-code rules.",
+    after_help = "Exit status: 0 all well, 1 a check or rule failed or could not be evaluated\n\
+        (run) or a file would be reformatted (fmt --check), 2 an invalid scenario, fbs.toml\n\
+        or command line (nothing was run or written), 3 an internal error (a bug in fbs).\n\
         The language is described in grammar/LANGUAGE.md."
 )]
 struct Cli {
@@ -57,6 +65,15 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run scenarios and report pass or fail
+    ///
+    /// Computes every load case with the methods of the scenario's `analysis`, holds the
+    /// responses against its checks and the selected design-code rules, and reports each
+    /// value, limit, margin and the case, method and point that govern. The verdict is pass
+    /// (exit 0), fail or inconclusive (exit 1); an invalid scenario writes nothing (exit 2).
+    /// Defaults for formats, output folder and rules come from the nearest `fbs.toml` above
+    /// the scenario; the scenario's `rules` item overrides it and the command line both.
+    Run(run::RunArgs),
     /// Check scenarios without running them and summarise what fbs understood
     ///
     /// Reads each scenario, checks every unit, name and value, and prints a short summary:
@@ -71,6 +88,10 @@ enum Command {
     /// what it meant. Files with unit or name mistakes are formatted too; files that do not
     /// parse are left alone.
     Fmt(FmtArgs),
+    /// List the built-in design-code rules: code, set, status and summary
+    Rules(rules::RulesArgs),
+    /// Explain one rule: what it checks, its clause, limits and source
+    Explain(rules::ExplainArgs),
 }
 
 #[derive(Debug, Args)]
@@ -114,8 +135,11 @@ where
         }
     };
     match cli.command {
+        Command::Run(args) => run::run(&args),
         Command::Check(args) => check(&args),
         Command::Fmt(args) => fmt(&args),
+        Command::Rules(args) => rules::rules(&args),
+        Command::Explain(args) => rules::explain(&args),
     }
 }
 
@@ -254,7 +278,7 @@ fn format(sources: Sources) -> Result<(String, String), Failure> {
 }
 
 /// Writes through a temporary file in the same folder, so a failure never leaves half a file.
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+pub(crate) fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     let folder = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())

@@ -1,0 +1,259 @@
+//! `fbs run`: load every scenario first (nothing runs if one is invalid), then plan, solve,
+//! assess and report each; reports are printed, or written atomically into a folder.
+
+use std::io::Write;
+use std::num::NonZeroUsize;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::{Exit, report, write_atomically};
+use crate::assess::outcome::Outcome;
+use crate::assess::rules::registry;
+use crate::assess::rules::selection::Layer;
+use crate::config::{self, Config};
+use crate::diag::suggest;
+use crate::report::{self as reports, Format, Report};
+use crate::{Loaded, pipeline};
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario files (`*.fbs`)
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+    /// Report formats, repeated or comma-separated [default: from fbs.toml, else text]
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "FORMAT")]
+    format: Vec<Format>,
+    /// Write each report as DIR/NAME.txt, .json, .md (NAME: the scenario's file name without
+    /// `.fbs`); the text report is still printed
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Rules to run, replacing the selection of fbs.toml and the scenario: rule sets, codes
+    /// or code prefixes, comma-separated (`--select en1990,SETRA-COMFORT`)
+    #[arg(long, value_delimiter = ',', value_name = "SELECTOR")]
+    select: Option<Vec<String>>,
+    /// Rules to add to the selection
+    #[arg(long, value_delimiter = ',', value_name = "SELECTOR")]
+    extend_select: Vec<String>,
+    /// Rules to leave out
+    #[arg(long, value_delimiter = ',', value_name = "SELECTOR")]
+    ignore: Vec<String>,
+    /// Do not read fbs.toml
+    #[arg(long)]
+    no_config: bool,
+    /// Worker threads [default: one per core]; reports are identical for any number
+    #[arg(long, value_name = "N")]
+    threads: Option<NonZeroUsize>,
+}
+
+/// One scenario ready to run, with where its reports go.
+struct Planned {
+    loaded: Loaded,
+    /// The report's name: the scenario's file stem.
+    name: String,
+    layers: Vec<Layer>,
+    formats: Vec<Format>,
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: &RunArgs) -> Exit {
+    let Some(cli_layer) = cli_layer(args) else {
+        return Exit::Invalid;
+    };
+    if let Some(n) = args.threads {
+        // Only fails if a pool already exists, which cannot happen this early.
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.get())
+            .build_global();
+    }
+    let Some(planned) = prepare(args, &cli_layer) else {
+        return Exit::Invalid;
+    };
+    let mut exit = Exit::Ok;
+    for p in &planned {
+        let report = match pipeline::run(&p.name, &p.loaded.scenario, &p.layers) {
+            Ok(report) => report,
+            Err(e) => {
+                eprintln!(
+                    "fbs: internal error in `{}`: {e}\nthis is a bug in fbs or a scenario far outside \
+                     engineering ranges; nothing was written for it",
+                    p.loaded.sources.scenario().name
+                );
+                exit = exit.max(Exit::Internal);
+                continue;
+            }
+        };
+        if let Err(e) = emit(p, &report) {
+            eprintln!("error: {e}");
+            exit = exit.max(Exit::Internal);
+            continue;
+        }
+        if report.verdict.outcome != Outcome::Pass {
+            exit = exit.max(Exit::Fail);
+        }
+    }
+    exit
+}
+
+/// The command line's rule layer; unknown selectors are reported.
+fn cli_layer(args: &RunArgs) -> Option<Layer> {
+    let all = args
+        .select
+        .iter()
+        .flatten()
+        .chain(&args.extend_select)
+        .chain(&args.ignore);
+    let mut ok = true;
+    for selector in all {
+        if registry::select(selector).is_empty() {
+            let hint = match suggest(selector, registry::selectors()) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => {
+                    "a selector is a rule set, a rule code or a code prefix; `fbs rules` lists them"
+                        .into()
+                }
+            };
+            eprintln!("error: unknown rule selector `{selector}`\n  help: {hint}");
+            ok = false;
+        }
+    }
+    ok.then(|| Layer {
+        select: args.select.clone(),
+        extend_select: args.extend_select.clone(),
+        ignore: args.ignore.clone(),
+        options: Vec::new(),
+    })
+}
+
+/// Loads every scenario and its `fbs.toml`, reporting every failure; `None` if any failed,
+/// so that nothing runs and nothing is written.
+fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
+    let mut planned = Vec::new();
+    let mut failed = false;
+    for path in &args.files {
+        let loaded = match crate::load(path) {
+            Ok(loaded) => loaded,
+            Err(failure) => {
+                report(&failure);
+                failed = true;
+                continue;
+            }
+        };
+        let config = if args.no_config {
+            Config::default()
+        } else {
+            match config_for(path) {
+                Ok(c) => c,
+                Err(failure) => {
+                    report(&failure);
+                    failed = true;
+                    continue;
+                }
+            }
+        };
+        let name = path
+            .file_stem()
+            .map_or_else(|| "report".into(), |s| s.to_string_lossy().into_owned());
+        let layers = vec![
+            config.rules.clone(),
+            pipeline::scenario_layer(&loaded.scenario.rules),
+            cli_layer.clone(),
+        ];
+        let formats = if !args.format.is_empty() {
+            dedup(&args.format)
+        } else {
+            config.formats.clone().unwrap_or_else(|| vec![Format::Text])
+        };
+        let out = args.out.clone().or(config.out);
+        planned.push(Planned {
+            loaded,
+            name,
+            layers,
+            formats,
+            out,
+        });
+    }
+    failed |= clashing_outputs(&planned);
+    (!failed).then_some(planned)
+}
+
+/// The nearest `fbs.toml` above the scenario, or the defaults.
+fn config_for(scenario: &Path) -> Result<Config, crate::Failure> {
+    let folder = scenario
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let Some(found) = std::fs::canonicalize(folder)
+        .ok()
+        .and_then(|f| config::find(&f))
+    else {
+        return Ok(Config::default());
+    };
+    let shown = std::env::current_dir()
+        .ok()
+        .and_then(|cwd| found.strip_prefix(cwd).ok().map(Path::to_path_buf))
+        .unwrap_or_else(|| found.clone());
+    config::load(&found, &shown.display().to_string())
+}
+
+fn dedup(formats: &[Format]) -> Vec<Format> {
+    let mut out = Vec::new();
+    for f in formats {
+        if !out.contains(f) {
+            out.push(*f);
+        }
+    }
+    out
+}
+
+/// Two scenarios that would write the same report file: an error before anything runs.
+fn clashing_outputs(planned: &[Planned]) -> bool {
+    let mut seen: Vec<(PathBuf, &str)> = Vec::new();
+    let mut clash = false;
+    for p in planned {
+        let Some(dir) = &p.out else { continue };
+        let target = dir.join(&p.name);
+        let scenario = p.loaded.sources.scenario().name.as_str();
+        if let Some((_, first)) = seen.iter().find(|(t, _)| *t == target) {
+            eprintln!(
+                "error: `{first}` and `{scenario}` would both write their reports as `{}`\n  \
+                 help: rename one of the scenarios, or run them with different `--out` folders",
+                target.display()
+            );
+            clash = true;
+        }
+        seen.push((target, scenario));
+    }
+    clash
+}
+
+/// Prints the report, or writes its files and prints the text report and where they went.
+fn emit(p: &Planned, report: &Report) -> std::io::Result<()> {
+    let mut stdout = anstream::stdout().lock();
+    match &p.out {
+        None => {
+            for &format in &p.formats {
+                stdout.write_all(reports::render(report, format, true).as_bytes())?;
+            }
+        }
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| annotate(e, dir))?;
+            let mut written = Vec::new();
+            for &format in &p.formats {
+                let target = dir.join(format!("{}.{}", p.name, format.extension()));
+                let text = reports::render(report, format, false);
+                write_atomically(&target, &text).map_err(|e| annotate(e, &target))?;
+                written.push(target.display().to_string());
+            }
+            if p.formats.contains(&Format::Text) {
+                stdout.write_all(reports::render(report, Format::Text, true).as_bytes())?;
+            }
+            eprintln!("wrote {}", written.join(", "));
+        }
+    }
+    stdout.flush()
+}
+
+fn annotate(e: std::io::Error, path: &Path) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("cannot write `{}`: {e}", path.display()))
+}
