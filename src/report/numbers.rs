@@ -18,9 +18,14 @@ pub fn sig(x: f64, digits: i32) -> String {
     }
 }
 
-/// A signed percentage with one decimal: `+0.1 %`, `-21.0 %`.
+/// A signed percentage with one decimal: `+0.1 %`, `-21.0 %`, and `0.0 %` for what rounds
+/// to zero (never `-0.0 %`).
 pub fn percent(x: f64) -> String {
-    format!("{x:+.1} %")
+    if (x * 10.0).round() == 0.0 {
+        "0.0 %".into()
+    } else {
+        format!("{x:+.1} %")
+    }
 }
 
 #[cfg(test)]
@@ -38,5 +43,6 @@ mod tests {
         assert_eq!(sig(f64::NAN, 3), "—");
         assert_eq!(percent(0.1234), "+0.1 %");
         assert_eq!(percent(-21.0), "-21.0 %");
+        assert_eq!(percent(-0.04), "0.0 %");
     }
 }

@@ -1,0 +1,46 @@
+//! Single-walker solver speed: one crossing of the Bumerang-like deck, and the 17-offset
+//! d–e sweep of the paper's Section 4.1. Scenarios are built by parsing text, as a user's are.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fbs::model::{Checked, Scenario};
+use fbs::source::Sources;
+
+/// The Bumerang-like example with its load cases and analysis replaced by `cases`.
+fn bumerang_with(cases: &str) -> Checked<Scenario> {
+    let text = include_str!("../scenarios/bumerang-synthetic.fbs");
+    let deck_and_modes = &text[..text
+        .find("# The paper's three test subjects")
+        .expect("layout")];
+    let text = format!("{deck_and_modes}\n{cases}\n");
+    match fbs::check(Sources::in_memory("bench.fbs", text)) {
+        Ok(loaded) => loaded.scenario,
+        Err(failure) => panic!("{}", failure.render(fbs::diag::Style::Plain)),
+    }
+}
+
+fn one_walker(c: &mut Criterion) {
+    let scenario = bumerang_with(
+        "pedestrian subject_65 { mass 65 kg  speed 1.34 m/s  path along C }
+         analysis { response at S22 points A, G, C }",
+    );
+    let jobs = fbs::plan::plan(&scenario);
+    assert_eq!(jobs.len(), 1);
+    c.bench_function("walker/bumerang crossing, 1 mode, 5 ms", |b| {
+        b.iter(|| fbs::solve::run_job(&scenario, &jobs[0]).expect("solves"))
+    });
+}
+
+fn offset_sweep(c: &mut Criterion) {
+    let scenario = bumerang_with(
+        "pedestrian sweep { mass 65 kg  speed 1.34 m/s  path offset -1.81 m to 2.19 m step 0.25 m }
+         analysis { response at S22 points A, point p1 -0.9 m, G, point p2 1.1 m, C }",
+    );
+    let jobs = fbs::plan::plan(&scenario);
+    assert_eq!(jobs.len(), 17);
+    c.bench_function("walker/17-offset sweep, 5 points", |b| {
+        b.iter(|| fbs::solve::run(&scenario, &jobs).expect("solves"))
+    });
+}
+
+criterion_group!(benches, one_walker, offset_sweep);
+criterion_main!(benches);

@@ -1,0 +1,79 @@
+//! Every scenario in `scenarios/` runs end to end; its text, Markdown and JSON reports are
+//! snapshotted. Reports hold no timings, versions or machine paths, so they are deterministic.
+
+use std::path::Path;
+
+use fbs::diag::Style;
+use fbs::report::{self, Format};
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+#[test]
+fn every_scenario_reports_the_same_as_its_snapshots() {
+    settings().bind(|| {
+        insta::glob!("../scenarios", "*.fbs", |path| {
+            let relative = path.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap();
+            let loaded =
+                fbs::load(relative).unwrap_or_else(|f| panic!("{}", f.render(Style::Plain)));
+            let name = relative.file_stem().unwrap().to_string_lossy();
+            let layers = [fbs::pipeline::scenario_layer(&loaded.scenario.rules)];
+            let report = fbs::pipeline::run(&name, &loaded.scenario, &layers).expect("solves");
+            insta::assert_snapshot!("text", report::render(&report, Format::Text, false));
+            insta::assert_snapshot!("markdown", report::render(&report, Format::Markdown, false));
+            insta::assert_snapshot!("json", report::render(&report, Format::Json, false));
+        });
+    });
+}
+
+#[test]
+fn the_json_report_follows_the_documented_contract() {
+    let loaded = fbs::load(Path::new("scenarios/bumerang-synthetic.fbs")).unwrap();
+    let layers = [fbs::pipeline::scenario_layer(&loaded.scenario.rules)];
+    let report = fbs::pipeline::run("bumerang-synthetic", &loaded.scenario, &layers).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&report::json(&report)).unwrap();
+    assert_eq!(json["schema"], 1);
+    let mode = &json["modes"][0];
+    for key in [
+        "name",
+        "frequency_hz",
+        "damping_ratio",
+        "modal_mass_kg",
+        "modal_mass_coupled_kg",
+    ] {
+        assert!(!mode[key].is_null(), "modes[0].{key}");
+    }
+    let case = &json["cases"][0];
+    assert_eq!(case["case"], "subject_50");
+    assert_eq!(case["kind"], "pedestrian");
+    for key in ["pacing_hz", "step_length_m", "factors", "results"] {
+        assert!(!case[key].is_null(), "cases[0].{key}");
+    }
+    let methods: Vec<&str> = case["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["bending", "coupled", "factors"]);
+    let c = &case["results"][1]["points"]["C"];
+    for key in [
+        "e_m",
+        "peak_accel",
+        "rms_accel",
+        "peak_velocity",
+        "peak_displacement",
+    ] {
+        assert!(c[key].is_number(), "coupled C {key}");
+    }
+    assert_eq!(c["e_m"], 2.19);
+    assert!(case["factors"][0]["alpha_pos"]["C"].is_number());
+    assert!(json["checks"].is_array() && json["findings"].is_array());
+    assert!(
+        ["pass", "fail", "inconclusive"].contains(&json["verdict"]["outcome"].as_str().unwrap())
+    );
+}
