@@ -1,0 +1,265 @@
+//! `fbs run`, `fbs rules` and `fbs explain` as a user meets them: exit statuses, what is
+//! printed and written, `fbs.toml` and its precedence, and the same report on any number of
+//! threads.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const SIMPLE: &str = include_str!("../scenarios/simply-supported.fbs");
+
+fn fbs(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fbs"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("NO_COLOR")
+        .output()
+        .unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8(bytes.to_vec()).unwrap()
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A folder holding `bridge.fbs`: the simply supported example with its checks and rules
+/// replaced by `tail`.
+fn project(tail: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let body = &SIMPLE[..SIMPLE.find("check \"EN 1990").unwrap()];
+    std::fs::write(dir.path().join("bridge.fbs"), format!("{body}{tail}\n")).unwrap();
+    let path = dir.path().to_path_buf();
+    (dir, path)
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_passing_scenario_exits_0_with_its_verdict() {
+    let out = fbs(root(), &["run", "scenarios/simply-supported.fbs"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("verdict: PASS"), "{stdout}");
+    assert!(
+        !stdout.contains('\u{1b}'),
+        "no colour when stdout is not a terminal"
+    );
+}
+
+#[test]
+fn a_failing_check_exits_1_and_says_which_and_why() {
+    let (_keep, dir) = project("check \"tight\": peak accel at C < 0.3 m/s^2");
+    let out = fbs(&dir, &["run", "bridge.fbs"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("✗ tight"), "{stdout}");
+    assert!(
+        stdout.contains("0.480 ≥ 0.300 m/s²   sweep @ +1.50 m, coupled, S10 C   over by 60 %"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("verdict: FAIL (tight)"), "{stdout}");
+}
+
+#[test]
+fn a_rule_that_cannot_be_evaluated_is_inconclusive_and_exits_1() {
+    // Class I calls for a 1.0 ped/m² crowd for a 2 Hz mode; the scenario has none.
+    let (_keep, dir) = project("rules setra { class I }");
+    let out = fbs(&dir, &["run", "bridge.fbs", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
+    assert_eq!(json["verdict"]["outcome"], "inconclusive");
+    assert_eq!(
+        json["verdict"]["reasons"],
+        serde_json::json!(["SETRA-DENSITY", "SETRA-COMFORT"])
+    );
+}
+
+#[test]
+fn an_invalid_scenario_exits_2_and_writes_nothing() {
+    let (_keep, dir) = project("check: peak accel at Q < 0.7 m/s^2");
+    let out = fbs(&dir, &["run", "bridge.fbs", "--out", "reports"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("nothing was run"));
+    assert!(out.stdout.is_empty());
+    assert!(!dir.join("reports").exists());
+}
+
+#[test]
+fn out_writes_every_format_and_nothing_else() {
+    let (_keep, dir) = project("check: peak accel at C < 0.7 m/s^2");
+    let out = fbs(
+        &dir,
+        &[
+            "run",
+            "bridge.fbs",
+            "--out",
+            "reports",
+            "--format",
+            "text,json,markdown",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        files_in(&dir.join("reports")),
+        ["bridge.json", "bridge.md", "bridge.txt"]
+    );
+    let written = std::fs::read_to_string(dir.join("reports/bridge.txt")).unwrap();
+    assert_eq!(
+        written,
+        text(&out.stdout),
+        "the printed and the written text report agree"
+    );
+    assert!(text(&out.stderr).starts_with("wrote "));
+}
+
+#[test]
+fn fbs_toml_sets_defaults_that_the_scenario_and_command_line_override() {
+    let (_keep, dir) = project("rules en1990");
+    std::fs::write(
+        dir.join("fbs.toml"),
+        "[report]\nformats = [\"json\"]\nout = \"ci\"\n[rules]\nselect = [\"setra\"]\nextend-select = [\"HIVOSS-FREQ\"]\n",
+    )
+    .unwrap();
+    let out = fbs(&dir, &["run", "bridge.fbs"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(files_in(&dir.join("ci")), ["bridge.json"]);
+    let codes = |path: &Path| -> Vec<String> {
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let findings = json["findings"].as_array().unwrap();
+        let mut codes: Vec<String> = findings
+            .iter()
+            .map(|f| f["code"].as_str().unwrap().to_owned())
+            .collect();
+        codes.dedup();
+        codes
+    };
+    // The scenario's `rules en1990` is a select: it starts afresh, dropping fbs.toml's select
+    // and extend-select alike (ruff's resolution).
+    assert_eq!(
+        codes(&dir.join("ci/bridge.json")),
+        ["EN1990-A2-FREQ", "EN1990-A2-VERT"]
+    );
+    let cli = [
+        "--select",
+        "setra,HIVOSS-FREQ",
+        "--ignore",
+        "SETRA-DENSITY,SETRA-COMFORT",
+    ];
+    let out = fbs(
+        &dir,
+        &[&["run", "bridge.fbs", "--out", "cli"][..], &cli].concat(),
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        codes(&dir.join("cli/bridge.json")),
+        ["SETRA-FREQ", "HIVOSS-FREQ"]
+    );
+    // Without a higher select, a lower extend-select survives: a scenario without `rules`.
+    std::fs::write(
+        dir.join("fbs.toml"),
+        "[rules]\nselect = [\"en1990\"]\nextend-select = [\"HIVOSS-FREQ\"]\n",
+    )
+    .unwrap();
+    let body = std::fs::read_to_string(dir.join("bridge.fbs")).unwrap();
+    std::fs::write(dir.join("plain.fbs"), body.replace("rules en1990", "")).unwrap();
+    let out = fbs(
+        &dir,
+        &["run", "plain.fbs", "--out", "toml", "--format", "json"],
+    );
+    assert_eq!(
+        codes(&dir.join("toml/plain.json")),
+        ["EN1990-A2-FREQ", "EN1990-A2-VERT", "HIVOSS-FREQ"],
+        "{}",
+        text(&out.stderr)
+    );
+    let out = fbs(
+        &dir,
+        &["run", "bridge.fbs", "--no-config", "--format", "markdown"],
+    );
+    assert!(
+        text(&out.stdout).starts_with("## ✅"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+#[test]
+fn a_mistake_in_fbs_toml_is_reported_at_its_place_and_nothing_runs() {
+    let (_keep, dir) = project("");
+    std::fs::write(dir.join("fbs.toml"), "[report]\nformat = [\"json\"]\n").unwrap();
+    let out = fbs(&dir, &["run", "bridge.fbs"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("error[E170]: unknown key `format`"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("fbs.toml:2:1"), "{stderr}");
+    assert!(stderr.contains("did you mean `formats`?"), "{stderr}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn an_unknown_selector_on_the_command_line_exits_2_with_a_hint() {
+    let out = fbs(
+        root(),
+        &["run", "scenarios/simply-supported.fbs", "--select", "setar"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("did you mean `setra`?"));
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn reports_are_identical_on_one_and_two_threads() {
+    let run = |threads: &str| {
+        let out = fbs(
+            root(),
+            &[
+                "run",
+                "scenarios/simply-supported.fbs",
+                "--format",
+                "json",
+                "--threads",
+                threads,
+            ],
+        );
+        assert_eq!(out.status.code(), Some(0));
+        out.stdout
+    };
+    assert_eq!(run("1"), run("2"));
+}
+
+#[test]
+fn rules_lists_every_rule_and_explain_gives_clause_and_source() {
+    let out = fbs(root(), &["rules"]);
+    assert_eq!(out.status.code(), Some(0));
+    let listing = text(&out.stdout);
+    for code in fbs::assess::rules::registry::RULES.iter().map(|r| r.code) {
+        assert!(listing.contains(code), "{code} missing from `fbs rules`");
+    }
+    let out = fbs(root(), &["explain", "en1990-a2-vert"]);
+    assert_eq!(out.status.code(), Some(0));
+    let explained = text(&out.stdout);
+    assert!(explained.starts_with("EN1990-A2-VERT — "), "{explained}");
+    assert!(explained.contains("clause:  EN 1990:2002/A1:2005, Annex A2, A2.4.3.2(1)"));
+    assert!(explained.contains("## Source"));
+    let out = fbs(root(), &["explain", "SETRA-COMFROT", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("did you mean `SETRA-COMFORT`?"));
+    let out = fbs(root(), &["explain", "HIVOSS-COMFORT", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
+    assert_eq!(json["status"], "unverified");
+}
