@@ -36,8 +36,11 @@ fn evaluate(ctx: &Context) -> Vec<Finding> {
             (false, true) => format!(
                 "{name} at {f:.2} Hz is a torsional mode below 2.5 Hz: a comfort check is required"
             ),
-            (false, false) => format!(
+            (false, false) if has_bending(mode) => format!(
                 "{name} at {f:.2} Hz is above the screening frequencies: no comfort check is required for it"
+            ),
+            (false, false) => format!(
+                "{name} at {f:.2} Hz is a torsional mode above 2.5 Hz: no comfort check is required for it"
             ),
         }
     })
