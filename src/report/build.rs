@@ -31,6 +31,8 @@ pub fn build(
                 damping_ratio: round(m.damping),
                 modal_mass_kg: round(m.modal_mass(&scenario.deck)),
                 modal_mass_coupled_kg: round(m.coupled_modal_mass(&scenario.deck)),
+                phi_w: m.phi_w.clone(),
+                phi_theta: m.phi_theta.clone(),
             })
             .collect(),
         cases: results.iter().map(|r| case(scenario, r)).collect(),
@@ -40,7 +42,54 @@ pub fn build(
             outcome: assessment.verdict.outcome,
             reasons: assessment.verdict.reasons.clone(),
         },
+        deck: geometry(scenario),
     }
+}
+
+fn geometry(scenario: &Scenario) -> DeckGeometry {
+    let deck = &scenario.deck;
+    DeckGeometry {
+        sections: deck
+            .sections
+            .iter()
+            .map(|s| (s.name.clone(), s.station, s.a, s.c))
+            .collect(),
+        responses: scenario
+            .analysis
+            .responses
+            .iter()
+            .map(|r| {
+                let s = &deck.sections[r.section];
+                let points = r.points.iter().map(|p| (p.name.clone(), p.e)).collect();
+                (s.name.clone(), s.station, points)
+            })
+            .collect(),
+    }
+}
+
+/// Eccentricities sampled across a section for the d–e maps.
+const PROFILE_POINTS: usize = 41;
+
+/// Peak accelerations from edge A to edge C at every response section.
+fn profiles(scenario: &Scenario, analysed: &Analysed) -> Vec<ProfileReport> {
+    scenario
+        .analysis
+        .responses
+        .iter()
+        .map(|r| {
+            let s = &scenario.deck.sections[r.section];
+            let es: Vec<f64> = (0..PROFILE_POINTS)
+                .map(|i| s.a + (s.c - s.a) * i as f64 / (PROFILE_POINTS - 1) as f64)
+                .collect();
+            let p = analysed.peak_profile(&scenario.modes, r.section, &es);
+            ProfileReport {
+                section: s.name.clone(),
+                e: p.e,
+                bending: p.bending,
+                coupled: p.coupled,
+            }
+        })
+        .collect()
 }
 
 fn case(scenario: &Scenario, result: &JobResult) -> CaseReport {
@@ -64,6 +113,7 @@ fn case(scenario: &Scenario, result: &JobResult) -> CaseReport {
                 .map(|r| method(scenario, r, |m| m.map(|m| m.map(round))))
                 .collect(),
             histories: histories(scenario, &w.analysed),
+            profiles: profiles(scenario, &w.analysed),
         }),
     }
 }

@@ -22,6 +22,18 @@ pub struct Report {
     pub checks: Vec<CheckReport>,
     pub findings: Vec<FindingReport>,
     pub verdict: VerdictReport,
+    /// Deck geometry for plots; not part of the JSON contract.
+    #[serde(skip)]
+    pub deck: DeckGeometry,
+}
+
+/// The deck in plan, for plots.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DeckGeometry {
+    /// Per section: name, station, and the offsets of A and C from G, m.
+    pub sections: Vec<(String, f64, f64, f64)>,
+    /// Per response section: its name, station, and its points with their eccentricity.
+    pub responses: Vec<(String, f64, Ordered<f64>)>,
 }
 
 /// A mode with its modal masses for the shapes as given (Eq. 3 and 13).
@@ -32,6 +44,11 @@ pub struct ModeReport {
     pub damping_ratio: f64,
     pub modal_mass_kg: f64,
     pub modal_mass_coupled_kg: f64,
+    /// φ_w and φ_θ per deck section, for plots; not part of the JSON contract.
+    #[serde(skip)]
+    pub phi_w: Vec<f64>,
+    #[serde(skip)]
+    pub phi_theta: Vec<f64>,
 }
 
 /// One load case result; a sweep gives one per offset.
@@ -62,6 +79,21 @@ pub struct WalkerReport {
     /// Acceleration time histories for plots; not part of the JSON contract.
     #[serde(skip)]
     pub histories: Vec<History>,
+    /// Peak accelerations across each response section, for d–e maps; not in the JSON.
+    #[serde(skip)]
+    pub profiles: Vec<ProfileReport>,
+}
+
+/// Peak acceleration over eccentricity at one response section (node samples, for plots).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileReport {
+    pub section: String,
+    /// Eccentricities from G, m, from A to C.
+    pub e: Vec<f64>,
+    /// Bending-only peak (the same at every e), if bending ran.
+    pub bending: Option<f64>,
+    /// Coupled peak at each e, if coupled ran.
+    pub coupled: Option<Vec<f64>>,
 }
 
 /// The multiplication factors of Section 5 for one response section and mode.

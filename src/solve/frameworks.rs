@@ -199,6 +199,54 @@ impl Analysed {
     }
 }
 
+/// Peak accelerations across a section, for maps over eccentricity such as the paper's
+/// Figure 9.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Profile {
+    /// Eccentricities from G, m.
+    pub e: Vec<f64>,
+    /// Bending-only peak, the same at every e (`None` when no mode has bending).
+    pub bending: Option<f64>,
+    /// Coupled peak at each e (`None` when the coupled method did not run).
+    pub coupled: Option<Vec<f64>>,
+}
+
+impl Analysed {
+    /// Peak |a| at eccentricities `es` of deck section `section`: coupled
+    /// max_t |Σ_j (φ_w,j + φ_θ,j e) Q̈_j| (Eq. 16–17), bending max_t |Σ_j φ_w,j q̈_j|. Taken on
+    /// the nodes, without the refinement between them, so up to (ωh)²/8 low: for plots.
+    pub fn peak_profile(&self, modes: &[Mode], section: usize, es: &[f64]) -> Profile {
+        let n = self.histories.times.len();
+        let combine = |histories: &[Option<Vec<f64>>], shape: &dyn Fn(&Mode) -> f64| {
+            let mut sum = vec![0.0; n];
+            let mut any = false;
+            for (mode, history) in modes.iter().zip(histories) {
+                if let Some(a) = history {
+                    any = true;
+                    let w = shape(mode);
+                    sum.iter_mut().zip(a).for_each(|(s, x)| *s += w * x);
+                }
+            }
+            any.then_some(sum)
+        };
+        let max_abs = |x: &mut dyn Iterator<Item = f64>| x.fold(0.0_f64, |m, v| m.max(v.abs()));
+        let bending = combine(&self.histories.bending, &|m| m.phi_w[section])
+            .map(|a| max_abs(&mut a.into_iter()));
+        let translation = combine(&self.histories.coupled, &|m| m.phi_w[section]);
+        let rotation = combine(&self.histories.coupled, &|m| m.phi_theta[section]);
+        let coupled = translation.zip(rotation).map(|(w, theta)| {
+            es.iter()
+                .map(|&e| max_abs(&mut w.iter().zip(&theta).map(|(w, t)| w + e * t)))
+                .collect()
+        });
+        Profile {
+            e: es.to_vec(),
+            bending,
+            coupled,
+        }
+    }
+}
+
 /// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep).
 /// `arm(section)` is the moment arm d of Eq. (18) at a response section (a walker's path
 /// position there; for crowds the centreline's offset from G).

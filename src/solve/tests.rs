@@ -669,3 +669,30 @@ fn the_uniform_grid_path_for_crowds_agrees_with_the_corner_grid() {
     let uniform = run_on(grid::TimeGrid::uniform(0.0, walk.duration, 0.001));
     assert_metrics_close(uniform, corner, 2e-3, "uniform 1 ms vs corners 5 ms");
 }
+
+#[test]
+fn the_peak_profile_across_the_section_matches_the_point_results() {
+    let (deck, mode) = span(0.12);
+    let w = walker(&deck, "w", 70.0, 1.34, Path::Offset(1.0));
+    let s = scenario(deck, vec![mode], vec![w], analysis(10, &POINTS, 0.005));
+    let result = &walker_results(&s)[0];
+    let es: Vec<f64> = POINTS.iter().map(|p| p.1).collect();
+    let profile = result.analysed.peak_profile(&s.modes, 10, &es);
+    // Node samples lie at most (ωh)²/8 = 0.14 % below the refined peaks, never above.
+    let below = |node: f64, refined: f64, what: &str| {
+        assert!(
+            node <= refined * (1.0 + 1e-12),
+            "{what}: {node} above {refined}"
+        );
+        assert_close(node, refined, 2e-3, what);
+    };
+    for ((name, _), coupled) in POINTS.iter().zip(profile.coupled.as_ref().unwrap()) {
+        below(
+            *coupled,
+            metrics_of(result, Method::Coupled, name).peak_accel,
+            name,
+        );
+    }
+    let bending = metrics_of(result, Method::Bending, "G").peak_accel;
+    below(profile.bending.unwrap(), bending, "bending");
+}
