@@ -3,7 +3,7 @@
 //!
 //! ```toml
 //! [report]
-//! formats = ["text", "json", "markdown"]
+//! formats = ["text", "json", "markdown", "html"]
 //! out = "reports"            # relative to this file
 //!
 //! [rules]

@@ -24,8 +24,8 @@ pub struct RunArgs {
     /// Report formats, repeated or comma-separated [default: from fbs.toml, else text]
     #[arg(long, value_enum, value_delimiter = ',', value_name = "FORMAT")]
     format: Vec<Format>,
-    /// Write each report as DIR/NAME.txt, .json, .md (NAME: the scenario's file name without
-    /// `.fbs`); the text report is still printed
+    /// Write each report as DIR/NAME.txt, .json, .md, .html (NAME: the scenario's file name
+    /// without `.fbs`); the text report is still printed
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Rules to run, replacing the selection of fbs.toml and the scenario: rule sets, codes

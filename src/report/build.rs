@@ -6,10 +6,11 @@ use super::ordered::round;
 use crate::assess::Assessment;
 use crate::assess::observations::metric_of;
 use crate::assess::rules::registry;
-use crate::model::{Metric, Op, Scenario, Stat};
+use crate::model::{LoadCase, Metric, Op, Scenario, Stat};
 use crate::solve::JobResult;
 use crate::solve::frameworks::{Analysed, Factor, MethodResult, SectionFactors};
 use crate::solve::metrics::Metrics;
+use crate::solve::weidmann::weidmann;
 
 /// The report of one scenario, named `name` (its file stem).
 pub fn build(
@@ -43,7 +44,32 @@ pub fn build(
             reasons: assessment.verdict.reasons.clone(),
         },
         deck: geometry(scenario),
+        weidmann_curve: weidmann_curve(scenario),
     }
+}
+
+/// Samples of Weidmann's law for plots.
+const WEIDMANN_SAMPLES: usize = 120;
+
+/// Weidmann's law from a hundredth of the densest crowd of the scenario up to it.
+fn weidmann_curve(scenario: &Scenario) -> Vec<(f64, f64)> {
+    let densest = scenario
+        .cases
+        .iter()
+        .filter_map(|c| match c {
+            LoadCase::Crowd(crowd) => crowd.densities.iter().copied().reduce(f64::max),
+            LoadCase::Pedestrian(_) => None,
+        })
+        .reduce(f64::max);
+    let Some(densest) = densest else {
+        return Vec::new();
+    };
+    (1..=WEIDMANN_SAMPLES)
+        .map(|i| {
+            let density = densest * i as f64 / WEIDMANN_SAMPLES as f64;
+            (density, weidmann(density))
+        })
+        .collect()
 }
 
 fn geometry(scenario: &Scenario) -> DeckGeometry {
@@ -215,6 +241,23 @@ fn checks(scenario: &Scenario, assessment: &Assessment) -> Vec<CheckReport> {
                 margin_percent: c.margin_percent.map(round),
                 governing: c.governing.clone(),
                 reason: c.reason.clone(),
+                scope: CheckScope {
+                    point: check.point.clone(),
+                    sections: check
+                        .responses
+                        .iter()
+                        .map(|&r| {
+                            let section = scenario.analysis.responses[r].section;
+                            scenario.deck.sections[section].name.clone()
+                        })
+                        .collect(),
+                    cases: check
+                        .cases
+                        .iter()
+                        .map(|&c| scenario.cases[c].name().to_owned())
+                        .collect(),
+                    method: check.method.keyword(),
+                },
             }
         })
         .collect()
@@ -231,6 +274,7 @@ fn findings(assessment: &Assessment) -> Vec<FindingReport> {
             message: f.message.clone(),
             value: f.value.map(round),
             limit: f.limit.map(round),
+            metric: f.metric.map(metric_keyword),
             governing: f.governing.clone(),
         })
         .collect()

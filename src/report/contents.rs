@@ -25,6 +25,10 @@ pub struct Report {
     /// Deck geometry for plots; not part of the JSON contract.
     #[serde(skip)]
     pub deck: DeckGeometry,
+    /// Weidmann's speed–density law sampled as (ped/m², m/s) up to the densest crowd studied
+    /// (empty without crowds), for plots; not part of the JSON contract.
+    #[serde(skip)]
+    pub weidmann_curve: Vec<(f64, f64)>,
 }
 
 /// The deck in plan, for plots.
@@ -82,6 +86,16 @@ pub struct WalkerReport {
     /// Peak accelerations across each response section, for d–e maps; not in the JSON.
     #[serde(skip)]
     pub profiles: Vec<ProfileReport>,
+}
+
+impl WalkerReport {
+    /// `subject_65`, or `subject_65 @ +0.50 m` for sweeps and offset paths.
+    pub fn label(&self) -> String {
+        match self.offset_m {
+            Some(d) => format!("{} @ {d:+.2} m", self.case),
+            None => self.case.clone(),
+        }
+    }
 }
 
 /// Peak acceleration over eccentricity at one response section (node samples, for plots).
@@ -178,6 +192,21 @@ pub struct DensityReport {
     pub results: Vec<MethodReport<Stats>>,
 }
 
+impl DensityReport {
+    /// Every (method, section, point) with results, in report order: the columns of a
+    /// crowd table.
+    pub fn columns(&self) -> Vec<(&'static str, &str, &str)> {
+        self.results
+            .iter()
+            .flat_map(|r| {
+                r.points
+                    .iter()
+                    .map(move |(p, _)| (r.method, r.section.as_str(), p))
+            })
+            .collect()
+    }
+}
+
 /// A user check's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckReport {
@@ -196,6 +225,33 @@ pub struct CheckReport {
     pub governing: Option<Governing>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// The values the check looks at, for drawing its limit; not part of the JSON contract.
+    #[serde(skip)]
+    pub scope: CheckScope,
+}
+
+impl CheckReport {
+    /// Where the governing value was found, or why there is none.
+    pub fn place(&self) -> String {
+        match (&self.governing, &self.reason) {
+            (Some(g), _) => g.describe(),
+            (None, Some(reason)) => reason.clone(),
+            (None, None) => String::new(),
+        }
+    }
+}
+
+/// Where a check applies: the values it holds against its limit.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CheckScope {
+    /// The response point's name.
+    pub point: String,
+    /// The response sections it looks at, by name.
+    pub sections: Vec<String>,
+    /// The load cases it looks at, by name.
+    pub cases: Vec<String>,
+    /// The method whose results it reads.
+    pub method: &'static str,
 }
 
 /// A design-code rule finding.
@@ -209,6 +265,10 @@ pub struct FindingReport {
     pub value: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub limit: Option<f64>,
+    /// The metric that `value` and `limit` measure (`peak_accel`), when there are any; not
+    /// part of the JSON contract.
+    #[serde(skip)]
+    pub metric: Option<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub governing: Option<Governing>,
 }

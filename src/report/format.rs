@@ -9,10 +9,12 @@ pub enum Format {
     Json,
     /// A summary table for a CI job summary or a pull-request comment.
     Markdown,
+    /// One self-contained page with the plots, for a reviewer or a calculation file.
+    Html,
 }
 
 impl Format {
-    pub const ALL: [Format; 3] = [Format::Text, Format::Json, Format::Markdown];
+    pub const ALL: [Format; 4] = [Format::Text, Format::Json, Format::Markdown, Format::Html];
 
     /// The keyword used on the command line and in `fbs.toml`.
     pub fn keyword(self) -> &'static str {
@@ -20,6 +22,7 @@ impl Format {
             Format::Text => "text",
             Format::Json => "json",
             Format::Markdown => "markdown",
+            Format::Html => "html",
         }
     }
 
@@ -29,6 +32,7 @@ impl Format {
             Format::Text => "txt",
             Format::Json => "json",
             Format::Markdown => "md",
+            Format::Html => "html",
         }
     }
 

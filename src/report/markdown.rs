@@ -53,11 +53,7 @@ pub fn render(report: &Report) -> String {
             let value = c
                 .value
                 .map_or("—".into(), |v| format!("{} {}", sig(v, DIGITS), c.unit));
-            let at = match (&c.governing, &c.reason) {
-                (Some(g), _) => g.describe(),
-                (None, Some(reason)) => reason.clone(),
-                (None, None) => String::new(),
-            };
+            let at = c.place();
             let margin = c
                 .margin_percent
                 .map_or(String::new(), |m| format!("{m:.0} %"));
@@ -120,10 +116,7 @@ fn walkers(report: &Report) -> String {
     let _ = writeln!(out, "| case | method | section | {} |", points.join(" | "));
     let _ = writeln!(out, "|---|---|---|{}", "---:|".repeat(points.len()));
     for (w, r) in rows {
-        let label = match w.offset_m {
-            Some(d) => format!("{} @ {d:+.2} m", w.case),
-            None => w.case.clone(),
-        };
+        let label = w.label();
         let values: Vec<String> = points
             .iter()
             .map(|p| {
@@ -156,15 +149,7 @@ fn crowds(report: &Report) -> String {
         let Some(first) = crowd.densities.first() else {
             continue;
         };
-        let columns: Vec<(&str, &str, &str)> = first
-            .results
-            .iter()
-            .flat_map(|r| {
-                r.points
-                    .iter()
-                    .map(move |(p, _)| (r.method, r.section.as_str(), p))
-            })
-            .collect();
+        let columns = first.columns();
         let _ = writeln!(
             out,
             "<details><summary>Crowd {}: mean peak acceleration ± sd [m/s²], {} runs per density</summary>\n",

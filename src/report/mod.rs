@@ -1,11 +1,13 @@
-//! Reports: one serialisable [`Report`] rendered as text, JSON or Markdown.
+//! Reports: one serialisable [`Report`] rendered as text, JSON, Markdown or HTML.
 
 mod build;
 mod contents;
 mod format;
+pub mod html;
 pub mod markdown;
 mod numbers;
 mod ordered;
+mod plot;
 mod table;
 pub mod text;
 
@@ -27,5 +29,6 @@ pub fn render(report: &Report, format: Format, styled: bool) -> String {
         Format::Text => text::render(report, styled),
         Format::Json => json(report),
         Format::Markdown => markdown::render(report),
+        Format::Html => html::render(report),
     }
 }

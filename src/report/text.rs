@@ -80,14 +80,6 @@ fn walker_sections(report: &Report) -> Vec<String> {
     sections
 }
 
-/// `subject_65` or `subject_65 @ +0.50 m` for sweeps and offset paths.
-fn walker_label(w: &WalkerReport) -> String {
-    match w.offset_m {
-        Some(d) => format!("{} @ {d:+.2} m", w.case),
-        None => w.case.clone(),
-    }
-}
-
 fn walker_table(report: &Report, section: &str) -> String {
     let walkers = report.cases.iter().filter_map(|c| match c {
         CaseReport::Pedestrian(w) => Some(w),
@@ -117,7 +109,7 @@ fn walker_table(report: &Report, section: &str) -> String {
     let mut table = Table::new(columns);
     let mut notes = Vec::new();
     for w in walkers {
-        let label = walker_label(w);
+        let label = w.label();
         if w.dlf_extrapolated {
             notes.push(format!(
                 "{label}: pacing {} Hz is outside Li et al.'s 1.6–2.4 Hz; the DLF lines were extrapolated",

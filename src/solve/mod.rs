@@ -11,6 +11,7 @@ pub mod metrics;
 pub mod modal;
 pub mod sdof;
 pub mod walk;
+pub mod weidmann;
 
 #[cfg(test)]
 mod testing;

@@ -11,7 +11,7 @@ mod shared;
 
 use super::observations::Observation;
 use super::outcome::{Governing, Outcome};
-use crate::model::Scenario;
+use crate::model::{Metric, Scenario};
 
 /// What a rule sees: the scenario, every computed value, and its set's options.
 pub struct Context<'a> {
@@ -41,6 +41,8 @@ pub struct Finding {
     /// The governing value and the limit it was held against, SI units, when there are any.
     pub value: Option<f64>,
     pub limit: Option<f64>,
+    /// What `value` and `limit` measure, when there are any.
+    pub metric: Option<Metric>,
     pub governing: Option<Governing>,
 }
 
@@ -53,6 +55,7 @@ impl Finding {
             message,
             value: None,
             limit: None,
+            metric: None,
             governing: None,
         }
     }

@@ -61,6 +61,7 @@ pub fn upper_limit(
         message: describe(value, holds),
         value: Some(value),
         limit: Some(limit),
+        metric: Some(Metric::PeakAccel),
         governing: Some(Governing::of(ctx.scenario, observations[worst])),
     }
 }

@@ -1,0 +1,792 @@
+//! The HTML report: one self-contained page (inline CSS and SVG, no script, no external
+//! resource) with the verdict, the checks and rule findings, the bridge and its modes, and
+//! the plots of every load case, that prints as a calculation file.
+
+use std::fmt::Write;
+
+use super::contents::*;
+use super::numbers::{percent, sig};
+use super::plot::{self, Drawn, Limit, limits, signed};
+use crate::assess::outcome::Outcome;
+
+const DIGITS: i32 = 3;
+const STYLE: &str = include_str!("html.css");
+
+/// Escapes text for HTML element content and attribute values.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+pub fn render(report: &Report) -> String {
+    let mut page = Page::default();
+    page.header(report);
+    page.outcomes(report);
+    page.bridge(report);
+    page.walkers(report);
+    page.sweeps(report);
+    page.crowds(report);
+    let title = escape(&report.title);
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{title} — fbs report</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n<main>\n{}\
+         </main>\n</body>\n</html>\n",
+        page.out
+    )
+}
+
+/// The page being written, with its running figure number.
+#[derive(Default)]
+struct Page {
+    out: String,
+    figures: usize,
+}
+
+impl Page {
+    fn push(&mut self, s: &str) {
+        self.out.push_str(s);
+    }
+
+    /// A numbered figure: the plot (or why it could not be drawn) and its caption.
+    fn figure(&mut self, plot: Drawn<String>, width: u32, caption: &str) {
+        self.figures += 1;
+        let share = 100.0 * width as f64 / plot::WIDTH as f64;
+        let body = match plot {
+            Ok(svg) => svg,
+            Err(e) => format!(
+                "<p class=\"error\">this plot could not be drawn: {}</p>",
+                escape(&e.to_string())
+            ),
+        };
+        let _ = write!(
+            self.out,
+            "<figure style=\"width: {share:.1}%\">\n{body}\n<figcaption><b>Figure {}.</b> {caption}</figcaption>\n</figure>\n",
+            self.figures
+        );
+    }
+
+    fn header(&mut self, report: &Report) {
+        let v = &report.verdict;
+        let word = match v.outcome {
+            Outcome::Pass => "pass",
+            Outcome::Fail => "fail",
+            Outcome::Inconclusive | Outcome::Info => "inconclusive",
+        };
+        let _ = write!(
+            self.out,
+            "<header>\n<h1>{}</h1>\n<p class=\"scenario\">fbs report of <code>{}.fbs</code></p>\n\
+             <div class=\"verdict {word}\">\n<p class=\"word\">{} {}</p>\n",
+            escape(&report.title),
+            escape(&report.scenario),
+            symbol(v.outcome),
+            word.to_uppercase()
+        );
+        let why = match v.outcome {
+            Outcome::Pass => "every check and rule passes".to_owned(),
+            Outcome::Fail => format!("failed: {}", reasons(&v.reasons)),
+            _ => format!("could not be decided: {}", reasons(&v.reasons)),
+        };
+        let _ = write!(
+            self.out,
+            "<p class=\"reasons\">{why}</p>\n</div>\n</header>\n"
+        );
+    }
+
+    fn outcomes(&mut self, report: &Report) {
+        if report.checks.is_empty() && report.findings.is_empty() {
+            return;
+        }
+        self.push("<section id=\"outcomes\">\n<h2>Checks and rules</h2>\n");
+        if !report.checks.is_empty() {
+            self.push(
+                "<table class=\"outcomes\">\n<thead><tr><th></th><th>check</th><th class=\"num\">value</th>\
+                 <th class=\"num\">limit</th><th class=\"num\">margin</th><th>governing place</th></tr></thead>\n<tbody>\n",
+            );
+            for c in &report.checks {
+                let value = c
+                    .value
+                    .map_or("—".into(), |v| format!("{} {}", sig(v, DIGITS), c.unit));
+                let margin = c.margin_percent.map_or(String::new(), |m| {
+                    if m >= 0.0 {
+                        format!("{m:.0} %")
+                    } else {
+                        format!("over by {:.0} %", -m)
+                    }
+                });
+                let place = c.place();
+                let stat = if c.stat == "mean" {
+                    String::new()
+                } else {
+                    format!("{} ", c.stat)
+                };
+                let _ = writeln!(
+                    self.out,
+                    "<tr>{}<td>{}<br><span class=\"quiet\">{stat}{}</span></td><td class=\"num\">{value}</td>\
+                     <td class=\"num\">{} {} {}</td><td class=\"num\">{margin}</td><td>{}</td></tr>",
+                    outcome_cell(c.outcome),
+                    escape(&c.name),
+                    c.metric.replace('_', " "),
+                    escape(c.op),
+                    sig(c.limit, DIGITS),
+                    c.unit,
+                    escape(&place)
+                );
+            }
+            self.push("</tbody>\n</table>\n");
+        }
+        if !report.findings.is_empty() {
+            self.push(
+                "<table class=\"outcomes\">\n<thead><tr><th></th><th>rule</th><th>finding</th>\
+                 <th class=\"num\">value</th><th class=\"num\">limit</th><th>governing place</th></tr></thead>\n<tbody>\n",
+            );
+            for f in &report.findings {
+                let num = |x: Option<f64>| {
+                    x.map_or(String::new(), |v| format!("{} m/s²", sig(v, DIGITS)))
+                };
+                let (value, limit) = match f.metric {
+                    Some(_) => (num(f.value), num(f.limit)),
+                    None => (String::new(), String::new()),
+                };
+                let place = f.governing.as_ref().map_or(String::new(), |g| g.describe());
+                let _ = writeln!(
+                    self.out,
+                    "<tr>{}<td><code>{}</code></td><td>{}</td><td class=\"num\">{value}</td>\
+                     <td class=\"num\">{limit}</td><td>{}</td></tr>",
+                    outcome_cell(f.outcome),
+                    f.code,
+                    escape(&f.message),
+                    escape(&place)
+                );
+            }
+            self.push("</tbody>\n</table>\n");
+        }
+        self.push("</section>\n");
+    }
+
+    fn bridge(&mut self, report: &Report) {
+        self.push("<section id=\"bridge\">\n<h2>The bridge</h2>\n");
+        let deck = &report.deck;
+        if deck.sections.len() >= 2 {
+            let length = deck.sections[deck.sections.len() - 1].1 - deck.sections[0].1;
+            let responses: Vec<String> = deck
+                .responses
+                .iter()
+                .map(|(name, station, points)| {
+                    let p: Vec<String> = points
+                        .iter()
+                        .map(|(n, e)| format!("{n} {}", signed(*e)))
+                        .collect();
+                    format!("{name} at {} m ({})", sig(*station, 4), p.join(", "))
+                })
+                .collect();
+            let caption = format!(
+                "The deck in plan, developed along its {} sections over {} m: the edges A and C, \
+                 the axis of mass centres G from which every offset is measured, the centreline midway \
+                 between the edges, and the response sections {}.",
+                deck.sections.len(),
+                sig(length, 4),
+                escape(&responses.join("; "))
+            );
+            self.figure(plot::deck::plan(deck), plot::WIDTH, &caption);
+        }
+        self.push(
+            "<table>\n<thead><tr><th>mode</th><th class=\"num\">frequency</th><th class=\"num\">damping</th>\
+             <th class=\"num\">modal mass M (Eq. 3)</th><th class=\"num\">coupled M* (Eq. 13)</th>\
+             <th class=\"num\">M*/M</th></tr></thead>\n<tbody>\n",
+        );
+        for m in &report.modes {
+            let _ = writeln!(
+                self.out,
+                "<tr><td>{}</td><td class=\"num\">{} Hz</td><td class=\"num\">{} %</td><td class=\"num\">{} kg</td>\
+                 <td class=\"num\">{} kg</td><td class=\"num\">{}</td></tr>",
+                escape(&m.name),
+                sig(m.frequency_hz, DIGITS),
+                sig(100.0 * m.damping_ratio, 2),
+                thousands(m.modal_mass_kg),
+                thousands(m.modal_mass_coupled_kg),
+                sig(m.modal_mass_coupled_kg / m.modal_mass_kg, 4)
+            );
+        }
+        self.push("</tbody>\n</table>\n");
+        if deck.sections.len() >= 2 {
+            for m in &report.modes {
+                let caption = format!(
+                    "Mode {} at {} Hz: the vertical amplitude φ_w at G and the rotation φ_θ at each \
+                     section, as given; a point at e from G moves by φ_w + e φ_θ.",
+                    escape(&m.name),
+                    sig(m.frequency_hz, DIGITS)
+                );
+                self.figure(plot::modes::shape(m, deck), plot::WIDTH, &caption);
+            }
+        }
+        self.push("</section>\n");
+    }
+
+    fn walkers(&mut self, report: &Report) {
+        let singles: Vec<&WalkerReport> = walker_groups(report)
+            .into_iter()
+            .filter(|g| g.1.len() == 1)
+            .map(|g| g.1[0])
+            .collect();
+        if singles.is_empty() {
+            return;
+        }
+        self.push("<section id=\"walkers\">\n<h2>Single walkers</h2>\n");
+        for section in walker_sections(&singles) {
+            let _ = writeln!(
+                self.out,
+                "<h3>Peak and RMS acceleration at {}</h3>",
+                escape(&section)
+            );
+            self.walker_table(&singles, &section, WalkerReport::label);
+        }
+        for w in singles {
+            let _ = writeln!(self.out, "<h3>{}</h3>", escape(&w.label()));
+            self.histories(report, w, "");
+        }
+        self.push("</section>\n");
+    }
+
+    /// The pacing line and one history figure per response section of walker `w`.
+    fn histories(&mut self, report: &Report, w: &WalkerReport, note: &str) {
+        let extrapolated = if w.dlf_extrapolated {
+            " — outside Li et al.'s 1.6–2.4 Hz: the DLF lines were extrapolated"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            self.out,
+            "<p class=\"case\">pacing {} Hz, step length {} m{extrapolated}</p>",
+            sig(w.pacing_hz, DIGITS),
+            sig(w.step_length_m, DIGITS),
+        );
+        let slowest = report
+            .modes
+            .iter()
+            .map(|m| m.frequency_hz)
+            .fold(f64::INFINITY, f64::min);
+        let period = if slowest.is_finite() && slowest > 0.0 {
+            1.0 / slowest
+        } else {
+            0.0
+        };
+        for section in sections_of(&w.results) {
+            let methods = plot::plotted_methods(
+                w.results
+                    .iter()
+                    .filter(|r| r.section == section)
+                    .map(|r| r.method),
+            );
+            let panels = panels(report, &w.case, &section, &methods, false);
+            let caption = format!(
+                "{}: vertical acceleration against time at the response points of {}, {}. Each curve is \
+                 the envelope of the record, its minimum and maximum over every {} s (a period of the \
+                 slowest mode), so every peak is kept; markers at the largest |a|.{note}{}",
+                escape(&w.label()),
+                escape(&section),
+                methods_sentence(&methods),
+                sig(period, 2),
+                limit_sentence(panels.iter().map(|p| &p.limits))
+            );
+            let plot = plot::history::figure(w, &section, &panels, &methods, period);
+            self.figure(plot, plot::WIDTH, &caption);
+        }
+    }
+
+    /// Peak and RMS acceleration per walker and method at `section`, walkers named by `name`.
+    fn walker_table(
+        &mut self,
+        walkers: &[&WalkerReport],
+        section: &str,
+        name: fn(&WalkerReport) -> String,
+    ) {
+        let points: Vec<String> = first_points(
+            walkers
+                .iter()
+                .flat_map(|w| w.results.iter())
+                .filter(|r| r.section == section),
+        );
+        let mut head = String::from("<tr><th>case</th><th>method</th>");
+        for p in &points {
+            let _ = write!(head, "<th class=\"num\">peak {}</th>", escape(p));
+        }
+        for p in &points {
+            let _ = write!(head, "<th class=\"num\">rms {}</th>", escape(p));
+        }
+        head.push_str("<th class=\"num\">factors vs coupled</th></tr>");
+        let _ = write!(
+            self.out,
+            "<table class=\"results\">\n<thead>{head}</thead>\n<tbody>\n"
+        );
+        for w in walkers {
+            let rows: Vec<&MethodReport<f64>> =
+                w.results.iter().filter(|r| r.section == section).collect();
+            for (i, r) in rows.iter().enumerate() {
+                let first = if i == 0 {
+                    format!("<td rowspan=\"{}\">{}</td>", rows.len(), escape(&name(w)))
+                } else {
+                    String::new()
+                };
+                let mut cells = String::new();
+                let value = |p: &str, pick: fn(&PointReport<f64>) -> Option<f64>| {
+                    r.points
+                        .get(p)
+                        .and_then(pick)
+                        .map_or("—".into(), |v| sig(v, DIGITS))
+                };
+                for p in &points {
+                    let _ = write!(
+                        cells,
+                        "<td class=\"num\">{}</td>",
+                        value(p, |x| x.peak_accel)
+                    );
+                }
+                for p in &points {
+                    let _ = write!(
+                        cells,
+                        "<td class=\"num\">{}</td>",
+                        value(p, |x| x.rms_accel)
+                    );
+                }
+                let vs = r
+                    .points
+                    .iter()
+                    .filter_map(|(_, x)| x.peak_accel_vs_coupled)
+                    .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+                    .map_or(String::new(), |d| percent(100.0 * d));
+                let class = if i + 1 == rows.len() {
+                    " class=\"last\""
+                } else {
+                    ""
+                };
+                let _ = writeln!(
+                    self.out,
+                    "<tr{class}>{first}<td>{}</td>{cells}<td class=\"num\">{vs}</td></tr>",
+                    r.method
+                );
+            }
+        }
+        self.push("</tbody>\n</table>\n");
+    }
+
+    /// Peak acceleration per path offset: one row per offset, one column per method and point.
+    fn sweep_table(&mut self, walkers: &[&WalkerReport], section: &str) {
+        let first: Vec<&MethodReport<f64>> = walkers[0]
+            .results
+            .iter()
+            .filter(|r| r.section == section)
+            .collect();
+        let mut methods = String::new();
+        let mut points = String::new();
+        for r in &first {
+            let _ = write!(
+                methods,
+                "<th class=\"num group\" colspan=\"{}\">{}</th>",
+                r.points.0.len(),
+                r.method
+            );
+            for (p, _) in r.points.iter() {
+                let _ = write!(points, "<th class=\"num\">{}</th>", escape(p));
+            }
+        }
+        let _ = write!(
+            self.out,
+            "<p class=\"case\">peak acceleration at {}, m/s²</p>\n<table class=\"results\">\n<thead><tr><th rowspan=\"2\">path offset d</th>{methods}</tr>\n<tr>{points}</tr></thead>\n<tbody>\n",
+            escape(section)
+        );
+        for w in walkers {
+            let mut row = format!(
+                "<tr><td>{} m</td>",
+                w.offset_m.map_or(String::new(), signed)
+            );
+            for r in w.results.iter().filter(|r| r.section == section) {
+                for (_, p) in r.points.iter() {
+                    let _ = write!(
+                        row,
+                        "<td class=\"num\">{}</td>",
+                        p.peak_accel.map_or("—".into(), |v| sig(v, DIGITS))
+                    );
+                }
+            }
+            row.push_str("</tr>\n");
+            self.push(&row);
+        }
+        self.push("</tbody>\n</table>\n");
+    }
+
+    fn sweeps(&mut self, report: &Report) {
+        let sweeps: Vec<(String, Vec<&WalkerReport>)> = walker_groups(report)
+            .into_iter()
+            .filter(|g| g.1.len() > 1)
+            .collect();
+        if sweeps.is_empty() {
+            return;
+        }
+        self.push("<section id=\"sweeps\">\n<h2>Offset sweeps</h2>\n");
+        for (case, walkers) in &sweeps {
+            let _ = writeln!(
+                self.out,
+                "<h3>{}: {} paths</h3>",
+                escape(case),
+                walkers.len()
+            );
+            for section in sections_of(&walkers[0].results) {
+                self.sweep_table(walkers, &section);
+                let Some(grid) =
+                    plot::sweep::Grid::of(walkers, &section, response_points(report, &section))
+                else {
+                    continue;
+                };
+                let (d0, d1) = (grid.d[0], grid.d[grid.d.len() - 1]);
+                let caption = format!(
+                    "{} at {} (the paper's Figure 9a): peak vertical acceleration over the walker's path \
+                     offset d from G, {} to {} m in {} paths, and the eccentricity e of the response across \
+                     the section from A to C, on one colour scale. Bending only does not depend on d or e.",
+                    escape(case),
+                    escape(&section),
+                    signed(d0),
+                    signed(d1),
+                    grid.d.len()
+                );
+                let width = grid.peaks.len() as u32 * 370 + 180;
+                self.figure(plot::sweep::peaks(&grid, case), width, &caption);
+                if let Some(z) = grid.relative_difference() {
+                    let caption = format!(
+                        "{} at {} (the paper's Figure 9b): how much bending only misses, (coupled − bending) / \
+                         bending; white and the black contour where the two agree.",
+                        escape(case),
+                        escape(&section)
+                    );
+                    self.figure(plot::sweep::difference(&grid, case, &z), 550, &caption);
+                }
+            }
+            let shown = worst(walkers);
+            let _ = writeln!(self.out, "<h3>{}</h3>", escape(&shown.label()));
+            let note = format!(
+                " The path with the largest peak of the {} in the sweep.",
+                walkers.len()
+            );
+            self.histories(report, shown, &note);
+        }
+        self.push("</section>\n");
+    }
+
+    fn crowds(&mut self, report: &Report) {
+        let crowds: Vec<&CrowdReport> = report
+            .cases
+            .iter()
+            .filter_map(|c| match c {
+                CaseReport::Crowd(c) => Some(c),
+                CaseReport::Pedestrian(_) => None,
+            })
+            .collect();
+        if crowds.is_empty() {
+            return;
+        }
+        self.push("<section id=\"crowds\">\n<h2>Crowds</h2>\n");
+        for crowd in crowds {
+            let _ = writeln!(
+                self.out,
+                "<h3>{}: {} densities, {} runs each</h3>",
+                escape(&crowd.case),
+                crowd.densities.len(),
+                crowd.runs
+            );
+            let Some(first) = crowd.densities.first() else {
+                continue;
+            };
+            self.crowd_table(crowd);
+            for section in sections_of(&first.results) {
+                let methods = plot::plotted_methods(
+                    first
+                        .results
+                        .iter()
+                        .filter(|r| r.section == section)
+                        .map(|r| r.method),
+                );
+                let panels = panels(report, &crowd.case, &section, &methods, true);
+                let caption = format!(
+                    "Crowd {} at {} (the paper's Figure 11a): the mean over {} runs of the peak vertical \
+                     acceleration against density, ± 1 standard deviation shaded, {}.{}",
+                    escape(&crowd.case),
+                    escape(&section),
+                    crowd.runs,
+                    methods_sentence(&methods),
+                    limit_sentence(panels.iter().map(|p| &p.limits))
+                );
+                self.figure(
+                    plot::crowd::accelerations(crowd, &section, &panels, &methods),
+                    plot::WIDTH,
+                    &caption,
+                );
+            }
+            let caption = format!(
+                "Crowd {}: the mean walking speed of the simulated pedestrians at each density against \
+                 Weidmann's (1993) law v(ρ) = 1.34 (1 − exp(−1.913 (1/ρ − 1/5.4))) m/s, which the crowd \
+                 model is calibrated to.",
+                escape(&crowd.case)
+            );
+            self.figure(
+                plot::crowd::speeds(crowd, &report.weidmann_curve),
+                600,
+                &caption,
+            );
+        }
+        self.push("</section>\n");
+    }
+
+    fn crowd_table(&mut self, crowd: &CrowdReport) {
+        let Some(first) = crowd.densities.first() else {
+            return;
+        };
+        let columns = first.columns();
+        let mut head = String::from(
+            "<tr><th class=\"num\">density</th><th class=\"num\">N</th><th class=\"num\">speed (Weidmann)</th>\
+             <th class=\"num\">pacing</th>",
+        );
+        for (m, s, p) in &columns {
+            let _ = write!(
+                head,
+                "<th class=\"num\">{m} {} {}</th>",
+                escape(s),
+                escape(p)
+            );
+        }
+        head.push_str("</tr>");
+        let _ = write!(
+            self.out,
+            "<p class=\"case\">mean peak acceleration ± sd over the runs, m/s²</p>\n<table class=\"results\">\n<thead>{head}</thead>\n<tbody>\n"
+        );
+        for d in &crowd.densities {
+            let mut row = format!(
+                "<tr><td class=\"num\">{:.2} ped/m²</td><td class=\"num\">{}</td><td class=\"num\">{:.2} ({:.2}) m/s</td>\
+                 <td class=\"num\">{:.2} Hz</td>",
+                d.density_ped_m2,
+                d.n_pedestrians,
+                d.mean_speed_m_s,
+                d.weidmann_speed_m_s,
+                d.mean_pacing_hz
+            );
+            for (m, s, p) in &columns {
+                let v = d
+                    .results
+                    .iter()
+                    .find(|r| r.method == *m && r.section == *s)
+                    .and_then(|r| r.points.get(p))
+                    .and_then(|x| x.peak_accel)
+                    .map_or("—".into(), |st| {
+                        format!("{} ± {}", sig(st.mean, DIGITS), sig(st.sd, 2))
+                    });
+                let _ = write!(row, "<td class=\"num\">{v}</td>");
+            }
+            row.push_str("</tr>\n");
+            self.push(&row);
+        }
+        self.push("</tbody>\n</table>\n");
+    }
+}
+
+fn symbol(outcome: Outcome) -> &'static str {
+    match outcome {
+        Outcome::Pass => "✓",
+        Outcome::Fail => "✗",
+        Outcome::Inconclusive => "?",
+        Outcome::Info => "ℹ",
+    }
+}
+
+fn outcome_cell(outcome: Outcome) -> String {
+    let word = match outcome {
+        Outcome::Pass => "pass",
+        Outcome::Fail => "fail",
+        Outcome::Inconclusive => "inconclusive",
+        Outcome::Info => "info",
+    };
+    format!(
+        "<td class=\"outcome {word}\">{} {word}</td>",
+        symbol(outcome)
+    )
+}
+
+fn reasons(reasons: &[String]) -> String {
+    reasons
+        .iter()
+        .map(|r| format!("<b>{}</b>", escape(r)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// `40 912` for a mass in kg: whole units, thin-space thousands.
+fn thousands(x: f64) -> String {
+    let digits = format!("{:.0}", x.abs());
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push('\u{202F}');
+        }
+        out.push(c);
+    }
+    if x < 0.0 { format!("−{out}") } else { out }
+}
+
+/// The walker cases in order, each with its reports (one per offset for a sweep).
+fn walker_groups(report: &Report) -> Vec<(String, Vec<&WalkerReport>)> {
+    let mut groups: Vec<(String, Vec<&WalkerReport>)> = Vec::new();
+    for case in &report.cases {
+        if let CaseReport::Pedestrian(w) = case {
+            match groups.iter_mut().find(|g| g.0 == w.case) {
+                Some(g) => g.1.push(w),
+                None => groups.push((w.case.clone(), vec![w])),
+            }
+        }
+    }
+    groups
+}
+
+/// The sweep offset whose largest peak acceleration over methods and points is largest.
+fn worst<'a>(walkers: &[&'a WalkerReport]) -> &'a WalkerReport {
+    let largest = |w: &WalkerReport| {
+        w.results
+            .iter()
+            .flat_map(|r| r.points.iter().filter_map(|(_, p)| p.peak_accel))
+            .fold(0.0, f64::max)
+    };
+    walkers
+        .iter()
+        .copied()
+        .max_by(|a, b| largest(a).total_cmp(&largest(b)))
+        .unwrap_or(walkers[0])
+}
+
+/// The response sections `walkers` were computed at, in order of appearance.
+fn walker_sections(walkers: &[&WalkerReport]) -> Vec<String> {
+    distinct_sections(
+        walkers
+            .iter()
+            .flat_map(|w| w.results.iter().map(|r| &r.section)),
+    )
+}
+
+fn sections_of<V>(results: &[MethodReport<V>]) -> Vec<String> {
+    distinct_sections(results.iter().map(|r| &r.section))
+}
+
+fn distinct_sections<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
+    let mut sections: Vec<String> = Vec::new();
+    for name in names {
+        if !sections.contains(name) {
+            sections.push(name.clone());
+        }
+    }
+    sections
+}
+
+/// The point names of the first result, in order.
+fn first_points<'a>(mut results: impl Iterator<Item = &'a MethodReport<f64>>) -> Vec<String> {
+    results
+        .next()
+        .map(|r| r.points.iter().map(|(p, _)| p.to_owned()).collect())
+        .unwrap_or_default()
+}
+
+/// One panel per response point of `section`, with the limits that hold there for `case`
+/// (a crowd's mean, or a walker's peak) by any of `methods`.
+fn panels(
+    report: &Report,
+    case: &str,
+    section: &str,
+    methods: &[&str],
+    crowd: bool,
+) -> Vec<plot::Panel> {
+    response_points(report, section)
+        .into_iter()
+        .map(|(name, e)| {
+            let place = limits::Place {
+                case,
+                section,
+                point: &name,
+                crowd,
+            };
+            let limits = limits::peak_accel(report, place, methods);
+            plot::Panel { name, e, limits }
+        })
+        .collect()
+}
+
+/// The response points of `section` and their eccentricities, from the deck geometry.
+fn response_points(report: &Report, section: &str) -> Vec<(String, f64)> {
+    report
+        .deck
+        .responses
+        .iter()
+        .find(|r| r.0 == section)
+        .map(|r| r.2.iter().map(|(n, e)| (n.to_owned(), *e)).collect())
+        .unwrap_or_default()
+}
+
+fn methods_sentence(methods: &[&str]) -> String {
+    let names: Vec<&str> = methods.iter().map(|m| plot::method_label(m)).collect();
+    match names.as_slice() {
+        [one] => one.to_string(),
+        [a, b] => format!("{a} against {b}"),
+        many => many.join(", "),
+    }
+}
+
+/// `Limit 0.700 m/s²: check “…”, EN1990-A2-VERT.` for each distinct limit of the panels.
+fn limit_sentence<'a>(panels: impl Iterator<Item = &'a Vec<Limit>>) -> String {
+    let mut merged: Vec<Limit> = Vec::new();
+    for l in panels.flatten() {
+        match merged.iter_mut().find(|m| m.value == l.value) {
+            Some(m) => {
+                for s in &l.sources {
+                    if !m.sources.contains(s) {
+                        m.sources.push(s.clone());
+                    }
+                }
+            }
+            None => merged.push(l.clone()),
+        }
+    }
+    merged
+        .iter()
+        .map(|l| {
+            format!(
+                " Limit {} m/s²: {}.",
+                sig(l.value, DIGITS),
+                escape(&l.sources.join(", "))
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_is_escaped_for_content_and_attributes() {
+        assert_eq!(
+            escape(r#"<a href="x">R&D's</a>"#),
+            "&lt;a href=&quot;x&quot;&gt;R&amp;D&#39;s&lt;/a&gt;"
+        );
+    }
+
+    #[test]
+    fn masses_group_thousands() {
+        assert_eq!(thousands(40_912.4), "40\u{202F}912");
+        assert_eq!(thousands(950.0), "950");
+        assert_eq!(thousands(1_234_567.0), "1\u{202F}234\u{202F}567");
+    }
+}

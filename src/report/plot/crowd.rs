@@ -1,0 +1,175 @@
+//! The paper's Figure 11 for a crowd case: the mean over the Monte Carlo runs of the peak
+//! acceleration against density, ± 1 sd bands, one panel per response point on one scale,
+//! per framework, with the limits drawn; and the mean walking speed against Weidmann's law.
+
+use plotters::style::text_anchor::HPos;
+
+use super::limits::{Panel, Scale};
+use super::style::{BLUE, INK, Look, method_label, method_look};
+use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
+use crate::report::CrowdReport;
+
+const LEGEND: u32 = 34;
+const TITLE: u32 = 28;
+const HEIGHT: u32 = 440;
+/// Opacity of the ± 1 sd bands.
+const BAND: f64 = 0.22;
+/// The mean ± sd of `(density, mean, sd)` per density for `method` at `point` of `section`.
+fn series(crowd: &CrowdReport, method: &str, section: &str, point: &str) -> Vec<(f64, f64, f64)> {
+    crowd
+        .densities
+        .iter()
+        .filter_map(|d| {
+            let r = d
+                .results
+                .iter()
+                .find(|r| r.method == method && r.section == section)?;
+            let s = r.points.get(point)?.peak_accel?;
+            Some((d.density_ped_m2, s.mean, s.sd))
+        })
+        .collect()
+}
+
+/// Figure 11 for `crowd` at `section`: `methods` compared at each of `points`.
+pub fn accelerations(
+    crowd: &CrowdReport,
+    section: &str,
+    points: &[Panel],
+    methods: &[&str],
+) -> Drawn<String> {
+    let name = format!(
+        "crowd peak acceleration against density {} {section}",
+        crowd.case
+    );
+    super::svg((WIDTH, HEIGHT), &name, |root| {
+        let densities: Vec<f64> = crowd.densities.iter().map(|d| d.density_ped_m2).collect();
+        let x = density_axis(&densities);
+        let largest = points
+            .iter()
+            .flat_map(|p| {
+                methods
+                    .iter()
+                    .flat_map(|m| series(crowd, m, section, &p.name))
+            })
+            .map(|(_, mean, sd)| mean + sd)
+            .fold(0.0, f64::max);
+        let scale = Scale::new(points, largest);
+        let y = Axis::new(
+            "mean peak a [m/s²]",
+            axes::nice_range(0.0, 1.05 * scale.top(), 5),
+            5,
+        );
+
+        let (strip, body) = root.split_vertically(LEGEND);
+        let mut keys: Vec<(Swatch, String)> = methods
+            .iter()
+            .map(|m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
+            .collect();
+        keys.push((Swatch::Band(INK, BAND, None), "± 1 sd".into()));
+        keys.extend(scale.keys());
+        legend(&strip, &keys, 78)?;
+
+        // The first panel carries the y axis; all share its scale.
+        let left = 78;
+        let share = (WIDTH - left) / points.len().max(1) as u32;
+        let mut rest = body;
+        for (i, p) in points.iter().enumerate() {
+            let w = share + if i == 0 { left } else { 0 };
+            let (panel, right) = rest.split_horizontally(w);
+            rest = right;
+            let (head, area) = panel.split_vertically(TITLE);
+            let what = format!("e = {} m", axes::tick_label(p.e, 0.01));
+            title(&head, &p.name, &what, if i == 0 { left as i32 } else { 12 })?;
+            let margins = Margins {
+                left: if i == 0 { left } else { 12 },
+                right: 12,
+                ..Margins::default()
+            };
+            let y_axis = if i == 0 {
+                y.clone()
+            } else {
+                Axis {
+                    title: String::new(),
+                    ..y.clone()
+                }
+            };
+            let mut c = chart(&area, &x, &y_axis, margins)?;
+            for m in methods {
+                let look = method_look(m);
+                let s = series(crowd, m, section, &p.name);
+                let upper: Vec<(f64, f64)> =
+                    s.iter().map(|&(d, mean, sd)| (d, mean + sd)).collect();
+                let lower: Vec<(f64, f64)> = s
+                    .iter()
+                    .map(|&(d, mean, sd)| (d, (mean - sd).max(0.0)))
+                    .collect();
+                super::band(&mut c, &upper, &lower, look.colour, BAND)?;
+            }
+            for m in methods {
+                let look = method_look(m);
+                let means: Vec<(f64, f64)> = series(crowd, m, section, &p.name)
+                    .iter()
+                    .map(|&(d, mean, _)| (d, mean))
+                    .collect();
+                super::line(&mut c, &means, look, 2)?;
+                super::markers(&c, &means, look)?;
+            }
+            for l in p.limits.iter().filter(|l| scale.drawn(l)) {
+                super::limit_line(&mut c, l.value, &l.tag(), HPos::Left)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Density from 0 to a whole step past the densest crowd.
+fn density_axis(densities: &[f64]) -> Axis {
+    let max = densities.iter().copied().fold(0.0, f64::max);
+    Axis::new("density [ped/m²]", axes::nice_range(0.0, max * 1.04, 8), 8)
+}
+
+/// Mean walking speed per density (markers) against Weidmann's law (`weidmann` samples).
+pub fn speeds(crowd: &CrowdReport, weidmann: &[(f64, f64)]) -> Drawn<String> {
+    let width = 600;
+    let name = format!("walking speed against density {}", crowd.case);
+    super::svg((width, 380), &name, |root| {
+        let densities: Vec<f64> = crowd.densities.iter().map(|d| d.density_ped_m2).collect();
+        let x = density_axis(&densities);
+        let top = crowd
+            .densities
+            .iter()
+            .map(|d| d.mean_speed_m_s)
+            .chain(weidmann.iter().map(|w| w.1))
+            .fold(0.0, f64::max);
+        let y = Axis::new(
+            "mean walking speed [m/s]",
+            axes::nice_range(0.0, 1.05 * top, 5),
+            5,
+        );
+        let simulated = Look::solid(BLUE);
+        let law = Look::solid(INK);
+        let (strip, body) = root.split_vertically(LEGEND);
+        legend(
+            &strip,
+            &[
+                (Swatch::Line(simulated), "simulated mean".into()),
+                (Swatch::Plain(law), "Weidmann (1993)".into()),
+            ],
+            78,
+        )?;
+        let mut c = chart(&body, &x, &y, Margins::default())?;
+        let curve: Vec<(f64, f64)> = weidmann
+            .iter()
+            .copied()
+            .filter(|w| w.0 <= x.range.1)
+            .collect();
+        super::line(&mut c, &curve, law, 2)?;
+        let means: Vec<(f64, f64)> = crowd
+            .densities
+            .iter()
+            .map(|d| (d.density_ped_m2, d.mean_speed_m_s))
+            .collect();
+        super::markers(&c, &means, simulated)?;
+        Ok(())
+    })
+}
