@@ -1,0 +1,118 @@
+//! The HTML report: its outline for every scenario is snapshotted (headings, verdict, table
+//! rows, one `<svg>` per plot with its label and size, captions), it is self-contained, and
+//! the example draws every plot the report promises, crowds included.
+
+mod page;
+
+use fbs::report::{self, CaseReport, Format};
+
+fn settings() -> insta::Settings {
+    let mut s = insta::Settings::clone_current();
+    s.set_snapshot_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"));
+    s.set_prepend_module_to_snapshot(false);
+    s
+}
+
+/// No URL, protocol-relative reference or script: the page opens and prints offline.
+fn assert_self_contained(html: &str) {
+    for needle in [
+        "http:", "https:", "//", "<script", "<link", "@import", "url(", "src=",
+    ] {
+        assert!(!html.contains(needle), "the report contains `{needle}`");
+    }
+}
+
+#[test]
+fn every_scenario_has_the_html_outline_of_its_snapshot() {
+    settings().bind(|| {
+        insta::glob!("../scenarios", "*.fbs", |path| {
+            let name = path.file_stem().unwrap().to_string_lossy();
+            let html = report::render(&page::report(&name), Format::Html, false);
+            assert_self_contained(&html);
+            insta::assert_snapshot!("html", page::outline(&html));
+        });
+    });
+}
+
+#[test]
+fn the_example_report_draws_every_plot() {
+    let report = page::report("bumerang-synthetic");
+    let html = report::render(&report, Format::Html, false);
+    assert_self_contained(&html);
+    let labels: Vec<&str> = page::svgs(&html)
+        .iter()
+        .map(|s| page::attribute(s, "aria-label").unwrap())
+        .collect();
+    let mut expected = vec![
+        "deck in plan",
+        "mode V2 shape",
+        "acceleration history subject_50 S22",
+        "acceleration history subject_65 S22",
+        "acceleration history subject_75 S22",
+        "peak acceleration over d and e sweep_65 S22",
+        "relative difference over d and e sweep_65 S22",
+        "acceleration history sweep_65 @ +2.19 m S22",
+    ];
+    let crowd = report
+        .cases
+        .iter()
+        .any(|c| matches!(c, CaseReport::Crowd(_)));
+    if crowd {
+        expected.push("crowd peak acceleration against density flow S22");
+        expected.push("walking speed against density flow");
+    }
+    assert_eq!(labels, expected);
+    // Each plot drew its data: lines, shapes or cells beyond the frame and the text.
+    for svg in page::svgs(&html) {
+        let shapes = svg.matches("<polyline").count()
+            + svg.matches("<polygon").count()
+            + svg.matches("<rect").count();
+        assert!(
+            shapes > 10,
+            "{}",
+            page::attribute(svg, "aria-label").unwrap()
+        );
+    }
+}
+
+#[test]
+fn crowd_plots_show_figure_11_and_the_speed_against_weidmann() {
+    let report = page::report_with_crowd();
+    let html = report::render(&report, Format::Html, false);
+    assert_self_contained(&html);
+    let svgs = page::svgs(&html);
+    let find = |label: &str| {
+        *svgs
+            .iter()
+            .find(|s| page::attribute(s, "aria-label") == Some(label))
+            .unwrap_or_else(|| panic!("no plot `{label}`"))
+    };
+    let figure = find("crowd peak acceleration against density flow S22");
+    // One panel per point, each with a band and a line per plotted framework.
+    for point in ["A", "G", "C"] {
+        assert!(
+            figure.contains(&format!(">\n{point}\n</text>")),
+            "panel {point}"
+        );
+    }
+    let bands = figure.matches("<polygon").count();
+    assert!(bands >= 6, "± 1 sd bands: {bands}");
+    // The crowd check on the mean at C draws its 1.0 m/s² limit; the walkers' 0.7 m/s²
+    // rule limit is drawn too.
+    assert!(figure.contains("limit 1.00 m/s²") && figure.contains("limit 0.700 m/s²"));
+    let speeds = find("walking speed against density flow");
+    assert!(speeds.contains("Weidmann (1993)"));
+    // The table lists every density with its mean ± sd.
+    assert!(html.contains("<td class=\"num\">1.50 ped/m²</td>"));
+    assert!(page::outline(&html).contains("### flow: 14 densities, 150 runs each"));
+}
+
+#[test]
+fn user_text_is_escaped() {
+    let mut report = page::report("simply-supported");
+    report.title = "Span <1> & \"2\"".into();
+    let html = report::render(&report, Format::Html, false);
+    assert!(html.contains("<h1>Span &lt;1&gt; &amp; &quot;2&quot;</h1>"));
+    assert!(html.contains("<title>Span &lt;1&gt; &amp; &quot;2&quot; — fbs report</title>"));
+    assert!(!html.contains("<1>"));
+}
