@@ -97,14 +97,15 @@ fn crowd_plots_show_figure_11_and_the_speed_against_weidmann() {
     }
     let bands = figure.matches("<polygon").count();
     assert!(bands >= 6, "± 1 sd bands: {bands}");
-    // The crowd check on the mean at C draws its 1.0 m/s² limit; the walkers' 0.7 m/s²
-    // rule limit is drawn too.
-    assert!(figure.contains("limit 1.00 m/s²") && figure.contains("limit 0.700 m/s²"));
+    // The crowd check on the mean at C sets a 1.0 m/s² limit and EN1990-A2-VERT 0.7 m/s²:
+    // both are drawn to scale and named in the margin.
+    assert!(figure.contains(">\n1.00\n</text>") && figure.contains(">\n0.700\n</text>"));
+    assert!(html.contains("Limit 1.00 m/s²: SETRA-COMFORT, check “crowd, Setra mean comfort”."));
     let speeds = find("walking speed against density flow");
     assert!(speeds.contains("Weidmann (1993)"));
     // The table lists every density with its mean ± sd.
     assert!(html.contains("<td class=\"num\">1.50 ped/m²</td>"));
-    assert!(page::outline(&html).contains("### flow: 14 densities, 150 runs each"));
+    settings().bind(|| insta::assert_snapshot!("html_synthetic_crowd", page::outline(&html)));
 }
 
 #[test]

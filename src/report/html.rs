@@ -276,8 +276,9 @@ impl Page {
             .iter()
             .map(|m| m.frequency_hz)
             .fold(f64::INFINITY, f64::min);
-        let period = if slowest.is_finite() && slowest > 0.0 {
-            1.0 / slowest
+        // Two periods of the slowest mode: one could fall between two peaks.
+        let window = if slowest.is_finite() && slowest > 0.0 {
+            2.0 / slowest
         } else {
             0.0
         };
@@ -291,15 +292,15 @@ impl Page {
             let panels = panels(report, &w.case, &section, &methods, false);
             let caption = format!(
                 "{}: vertical acceleration against time at the response points of {}, {}. Each curve is \
-                 the envelope of the record, its minimum and maximum over every {} s (a period of the \
-                 slowest mode), so every peak is kept; markers at the largest |a|.{note}{}",
+                 the running envelope of the record, its minimum and maximum within {} s (two periods \
+                 of the slowest mode), so every peak is kept; markers at the largest |a|.{note}{}",
                 escape(&w.label()),
                 escape(&section),
                 methods_sentence(&methods),
-                sig(period, 2),
+                sig(window, 2),
                 limit_sentence(panels.iter().map(|p| &p.limits))
             );
-            let plot = plot::history::figure(w, &section, &panels, &methods, period);
+            let plot = plot::history::figure(w, &section, &panels, &methods, window);
             self.figure(plot, plot::WIDTH, &caption);
         }
     }
@@ -546,54 +547,74 @@ impl Page {
         self.push("</section>\n");
     }
 
+    /// The crowd's conditions per density, then one narrow table per response point with
+    /// every method's mean ± sd of the peak acceleration, side by side where the page allows.
     fn crowd_table(&mut self, crowd: &CrowdReport) {
         let Some(first) = crowd.densities.first() else {
             return;
         };
-        let columns = first.columns();
-        let mut head = String::from(
-            "<tr><th class=\"num\">density</th><th class=\"num\">N</th><th class=\"num\">speed (Weidmann)</th>\
-             <th class=\"num\">pacing</th>",
-        );
-        for (m, s, p) in &columns {
-            let _ = write!(
-                head,
-                "<th class=\"num\">{m} {} {}</th>",
-                escape(s),
-                escape(p)
-            );
-        }
-        head.push_str("</tr>");
-        let _ = write!(
-            self.out,
-            "<p class=\"case\">mean peak acceleration ± sd over the runs, m/s²</p>\n<table class=\"results\">\n<thead>{head}</thead>\n<tbody>\n"
+        self.push(
+            "<div class=\"tables\">\n<table class=\"results\">\n<caption>crowd at each density</caption>\n\
+             <thead><tr><th class=\"num\">density</th><th class=\"num\">N</th>\
+             <th class=\"num\">speed (Weidmann)</th><th class=\"num\">pacing</th></tr></thead>\n<tbody>\n",
         );
         for d in &crowd.densities {
-            let mut row = format!(
-                "<tr><td class=\"num\">{:.2} ped/m²</td><td class=\"num\">{}</td><td class=\"num\">{:.2} ({:.2}) m/s</td>\
-                 <td class=\"num\">{:.2} Hz</td>",
+            let _ = writeln!(
+                self.out,
+                "<tr><td class=\"num\">{:.2} ped/m²</td><td class=\"num\">{}</td>\
+                 <td class=\"num\">{:.2} ({:.2}) m/s</td><td class=\"num\">{:.2} Hz</td></tr>",
                 d.density_ped_m2,
                 d.n_pedestrians,
                 d.mean_speed_m_s,
                 d.weidmann_speed_m_s,
                 d.mean_pacing_hz
             );
-            for (m, s, p) in &columns {
-                let v = d
-                    .results
-                    .iter()
-                    .find(|r| r.method == *m && r.section == *s)
-                    .and_then(|r| r.points.get(p))
-                    .and_then(|x| x.peak_accel)
-                    .map_or("—".into(), |st| {
-                        format!("{} ± {}", sig(st.mean, DIGITS), sig(st.sd, 2))
-                    });
-                let _ = write!(row, "<td class=\"num\">{v}</td>");
-            }
-            row.push_str("</tr>\n");
-            self.push(&row);
         }
         self.push("</tbody>\n</table>\n");
+        let columns = first.columns();
+        let mut places: Vec<(&str, &str)> = Vec::new();
+        for &(_, s, p) in &columns {
+            if !places.contains(&(s, p)) {
+                places.push((s, p));
+            }
+        }
+        for (section, point) in places {
+            let methods: Vec<&str> = columns
+                .iter()
+                .filter(|c| (c.1, c.2) == (section, point))
+                .map(|c| c.0)
+                .collect();
+            let _ = write!(
+                self.out,
+                "<table class=\"results\">\n<caption>peak acceleration at {} {}, m/s²: mean ± sd</caption>\n\
+                 <thead><tr><th class=\"num\">density</th>",
+                escape(section),
+                escape(point)
+            );
+            for m in &methods {
+                let _ = write!(self.out, "<th class=\"num\">{m}</th>");
+            }
+            self.push("</tr></thead>\n<tbody>\n");
+            for d in &crowd.densities {
+                let mut row = format!("<tr><td class=\"num\">{:.2}</td>", d.density_ped_m2);
+                for m in &methods {
+                    let v = d
+                        .results
+                        .iter()
+                        .find(|r| r.method == *m && r.section == section)
+                        .and_then(|r| r.points.get(point))
+                        .and_then(|x| x.peak_accel)
+                        .map_or("—".into(), |st| {
+                            format!("{} ± {}", sig(st.mean, DIGITS), sig(st.sd, 2))
+                        });
+                    let _ = write!(row, "<td class=\"num\">{v}</td>");
+                }
+                row.push_str("</tr>\n");
+                self.push(&row);
+            }
+            self.push("</tbody>\n</table>\n");
+        }
+        self.push("</div>\n");
     }
 }
 

@@ -156,6 +156,8 @@ pub fn outline(html: &str) -> String {
             let label = attribute(line, "aria-label").unwrap_or("?");
             let view = attribute(line, "viewBox").unwrap_or("?");
             out.push_str(&format!("  [svg: {label}; {view}]\n"));
+        } else if line.starts_with("<caption>") {
+            out.push_str(&format!("  {}:\n", plain(line)));
         } else if line.starts_with("<figcaption>") {
             out.push_str(&format!("  {}\n", plain(line)));
         }

@@ -2,16 +2,19 @@
 //! acceleration against density, ± 1 sd bands, one panel per response point on one scale,
 //! per framework, with the limits drawn; and the mean walking speed against Weidmann's law.
 
-use plotters::style::text_anchor::HPos;
-
 use super::limits::{Panel, Scale};
 use super::style::{BLUE, INK, Look, method_label, method_look};
 use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
 use crate::report::CrowdReport;
+use crate::report::numbers::sig;
 
 const LEGEND: u32 = 34;
 const TITLE: u32 = 28;
 const HEIGHT: u32 = 440;
+/// Half the gap between panels, px: room for the tick labels at their ends.
+const GAP: u32 = 20;
+/// Room right of the last panel for the limits' values, px.
+const RIGHT: u32 = 44;
 /// Opacity of the ± 1 sd bands.
 const BAND: f64 = 0.22;
 /// The mean ± sd of `(density, mean, sd)` per density for `method` at `point` of `section`.
@@ -71,18 +74,27 @@ pub fn accelerations(
 
         // The first panel carries the y axis; all share its scale.
         let left = 78;
-        let share = (WIDTH - left) / points.len().max(1) as u32;
+        let share = (WIDTH - left - RIGHT) / points.len().max(1) as u32;
         let mut rest = body;
         for (i, p) in points.iter().enumerate() {
-            let w = share + if i == 0 { left } else { 0 };
+            let w = share
+                + if i == 0 { left } else { 0 }
+                + if i + 1 == points.len() { RIGHT } else { 0 };
             let (panel, right) = rest.split_horizontally(w);
             rest = right;
             let (head, area) = panel.split_vertically(TITLE);
             let what = format!("e = {} m", axes::tick_label(p.e, 0.01));
-            title(&head, &p.name, &what, if i == 0 { left as i32 } else { 12 })?;
+            title(
+                &head,
+                &p.name,
+                &what,
+                if i == 0 { left as i32 } else { GAP as i32 },
+            )?;
+            // The last panel names the limits in its right margin, clear of the data.
+            let last = i + 1 == points.len();
             let margins = Margins {
-                left: if i == 0 { left } else { 12 },
-                right: 12,
+                left: if i == 0 { left } else { GAP },
+                right: if last { RIGHT } else { GAP },
                 ..Margins::default()
             };
             let y_axis = if i == 0 {
@@ -115,7 +127,10 @@ pub fn accelerations(
                 super::markers(&c, &means, look)?;
             }
             for l in p.limits.iter().filter(|l| scale.drawn(l)) {
-                super::limit_line(&mut c, l.value, &l.tag(), HPos::Left)?;
+                super::limit_line(&mut c, l.value, "")?;
+                if last {
+                    super::right_margin_label(&area, &c, l.value, &sig(l.value, 3))?;
+                }
             }
         }
         Ok(())

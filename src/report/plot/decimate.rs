@@ -1,5 +1,7 @@
 //! Reducing a long time history to what a plot can show: the minimum and the maximum of each
-//! pixel column, so every peak survives however many samples share a column.
+//! pixel column, so every peak survives however many samples share a column, optionally
+//! widened to a running window so that an oscillation too fast for the pixels is drawn as
+//! its smooth envelope.
 
 /// A history reduced to one `(time, low, high)` per drawn column, in time order.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +46,35 @@ pub fn envelope(time: &[f64], values: &[f64], columns: usize) -> Envelope {
         }
     }
     out
+}
+
+/// [`envelope`] over `columns` columns, each widened to the extremes within `window` s of
+/// its centre (half a window either side): the running envelope of an oscillation whose
+/// period is `window`. Every sample still lies within the envelope of its own column.
+pub fn running_envelope(time: &[f64], values: &[f64], columns: usize, window: f64) -> Envelope {
+    let e = envelope(time, values, columns);
+    let n = e.time.len();
+    let (mut low, mut high) = (e.low.clone(), e.high.clone());
+    let mut start = 0;
+    let mut end = 0;
+    for i in 0..n {
+        let (from, to) = (e.time[i] - window / 2.0, e.time[i] + window / 2.0);
+        while e.time[start] < from {
+            start += 1;
+        }
+        while end + 1 < n && e.time[end + 1] <= to {
+            end += 1;
+        }
+        for j in start..=end.max(start) {
+            low[i] = low[i].min(e.low[j]);
+            high[i] = high[i].max(e.high[j]);
+        }
+    }
+    Envelope {
+        time: e.time,
+        low,
+        high,
+    }
 }
 
 /// The sample with the largest magnitude: `(time, value)`, `None` when empty.
@@ -97,6 +128,29 @@ mod tests {
         assert_eq!(e.low, values);
         assert_eq!(e.high, values);
         assert_eq!(envelope(&[], &[], 10).time.len(), 0);
+    }
+
+    #[test]
+    fn the_running_envelope_is_smooth_and_bounds_the_record() {
+        let (time, values) = history();
+        let period = 1.0 / 3.38;
+        let e = running_envelope(&time, &values, 700, period);
+        let plain = envelope(&time, &values, 700);
+        assert_eq!(e.time, plain.time);
+        for i in 0..e.time.len() {
+            assert!(e.high[i] >= plain.high[i] && e.low[i] <= plain.low[i]);
+        }
+        assert_eq!(e.low.iter().copied().fold(f64::MAX, f64::min), -2.5);
+        // Away from the spike, the upper envelope of the decaying sine is the decay itself.
+        let i = 600;
+        let t = e.time[i];
+        assert!(
+            (e.high[i] - (-(t - period / 2.0) / 30.0).exp()).abs() < 0.01,
+            "{}",
+            e.high[i]
+        );
+        // A window narrower than a column changes nothing.
+        assert_eq!(running_envelope(&time, &values, 700, 1e-6), plain);
     }
 
     #[test]

@@ -2,15 +2,14 @@
 //! bending-only against coupled, on one scale for all points, with the limits drawn.
 //!
 //! A crossing has thousands of samples and a few pixels per cycle, so each history is
-//! reduced to its envelope: the minimum and maximum over columns one period of the slowest
-//! mode wide, or one pixel when that is wider ([`super::decimate`]). The coupled envelope is
-//! drawn as a filled band, bending-only as two lines, and each framework's largest |a| is
-//! marked. No peak is lost to the reduction.
+//! reduced to its running envelope: per pixel column, the minimum and maximum within two
+//! periods of the slowest mode (one period could fall between two peaks) ([`super::decimate`]). The coupled envelope is drawn as a
+//! filled band, bending-only as two lines, and each framework's largest |a| is marked. No
+//! peak is lost to the reduction.
 
 use plotters::prelude::*;
-use plotters::style::text_anchor::HPos;
 
-use super::decimate::{envelope, peak};
+use super::decimate::{peak, running_envelope};
 use super::limits::{Panel, Scale};
 use super::style::{INK, method_label, method_look};
 use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
@@ -24,7 +23,7 @@ const AXIS: u32 = 52;
 /// Opacity of the coupled band.
 const BAND: f64 = 0.45;
 /// The histories of `walker` at `section`, one panel per point, `methods` compared; `period`
-/// is the longest modal period, s, the width of the envelope's columns.
+/// is the envelope's window, s.
 pub fn figure(
     walker: &WalkerReport,
     section: &str,
@@ -116,7 +115,6 @@ fn draw(
         };
         let mut c = chart(&body, &x, &y, margins)?;
         let (w, _) = c.plotting_area().dim_in_pixel();
-        let columns = (((t_end - t0) / period).ceil() as usize).clamp(1, w as usize);
         // Bands behind edges: coupled first.
         let mut order: Vec<&str> = methods.to_vec();
         order.sort_by_key(|m| *m != "coupled");
@@ -125,7 +123,7 @@ fn draw(
                 continue;
             };
             let look = method_look(m);
-            let env = envelope(&h.time, &h.accel, columns);
+            let env = running_envelope(&h.time, &h.accel, w as usize, period);
             let upper: Vec<(f64, f64)> = env
                 .time
                 .iter()
@@ -159,7 +157,7 @@ fn draw(
             }
         }
         for l in p.limits.iter().filter(|l| scale.drawn(l)) {
-            super::limit_line(&mut c, l.value, &format!("±{}", l.tag()), HPos::Right)?;
+            super::limit_line(&mut c, l.value, &format!("±{}", l.tag()))?;
             c.draw_series(LineSeries::new(
                 [(t0, -l.value), (t_end, -l.value)],
                 INK.stroke_width(2),

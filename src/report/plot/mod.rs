@@ -282,21 +282,31 @@ fn band(
     Ok(())
 }
 
-/// A horizontal limit line at `y` across the chart, labelled above it at its left or right
-/// end (where the data leave room).
-fn limit_line(chart: &mut Chart, y: f64, text: &str, end: HPos) -> Drawn {
+/// A horizontal limit line at `y` across the chart, and `text` above it at its right end.
+fn limit_line(chart: &mut Chart, y: f64, text: &str) -> Drawn {
     let (x0, x1) = (chart.x_range().start, chart.x_range().end);
     chart.draw_series(LineSeries::new([(x0, y), (x1, y)], INK.stroke_width(2)))?;
-    let (x, dx) = if matches!(end, HPos::Left) {
-        (x0, 5)
-    } else {
-        (x1, -5)
-    };
-    let at = chart.backend_coord(&(x, y));
+    if text.is_empty() {
+        return Ok(());
+    }
+    let at = chart.backend_coord(&(x1, y));
     let area = chart.plotting_area().strip_coord_spec();
     let origin = area.get_base_pixel();
-    let local = (at.0 - origin.0 + dx, at.1 - origin.1 - 3);
-    boxed(&area, text, local, TICK, (end, VPos::Bottom))
+    let local = (at.0 - origin.0 - 5, at.1 - origin.1 - 3);
+    boxed(&area, text, local, TICK, (HPos::Right, VPos::Bottom))
+}
+
+/// `text` in the margin right of `chart`'s plotting area on `area`, level with `y`.
+fn right_margin_label(area: &Area, chart: &Chart, y: f64, text: &str) -> Drawn {
+    let at = chart.backend_coord(&(chart.x_range().end, y));
+    let origin = area.get_base_pixel();
+    label(
+        area,
+        text,
+        (at.0 - origin.0 + 6, at.1 - origin.1),
+        font(TICK),
+        (HPos::Left, VPos::Center),
+    )
 }
 
 /// What a legend entry shows.
