@@ -54,6 +54,23 @@ pub fn find(dir: &Path) -> Option<PathBuf> {
         .find(|candidate| candidate.is_file())
 }
 
+/// The configuration that applies to a scenario: the nearest `fbs.toml` above its folder,
+/// named in diagnostics relative to the current folder; the defaults when there is none.
+pub fn for_scenario(scenario: &Path) -> Result<Config, Failure> {
+    let folder = scenario
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let Some(found) = std::fs::canonicalize(folder).ok().and_then(|f| find(&f)) else {
+        return Ok(Config::default());
+    };
+    let shown = std::env::current_dir()
+        .ok()
+        .and_then(|cwd| found.strip_prefix(cwd).ok().map(Path::to_path_buf))
+        .unwrap_or_else(|| found.clone());
+    load(&found, &shown.display().to_string())
+}
+
 /// Reads and validates an `fbs.toml`; `shown` is how diagnostics name the file.
 pub fn load(path: &Path, shown: &str) -> Result<Config, Failure> {
     let text = read_text(path).map_err(|e| Failure {

@@ -64,6 +64,21 @@ fn invalid_fixtures_fail_with_one_kind_of_error() {
 }
 
 #[test]
+fn invalid_configurations_fail_at_their_place() {
+    settings().bind(|| {
+        insta::glob!("../scenarios/invalid", "*/fbs.toml", |path| {
+            let scenario = relative(&path.with_file_name("bridge.fbs"));
+            fbs::load(&scenario).expect("the scenario next to a broken fbs.toml is valid");
+            let failure =
+                fbs::config::for_scenario(&scenario).expect_err("fbs.toml must be invalid");
+            let d = &failure.diagnostics;
+            assert!(d.iter().all(|x| x.code == d[0].code && !x.help.is_empty()));
+            insta::assert_snapshot!("config", failure.render(Style::Plain));
+        });
+    });
+}
+
+#[test]
 fn checking_twice_gives_the_same_scenario() {
     let a = fbs::load(Path::new("scenarios/two-modes.fbs")).unwrap();
     let b = fbs::load(Path::new("scenarios/two-modes.fbs")).unwrap();

@@ -76,7 +76,8 @@ enum Command {
     Run(run::RunArgs),
     /// Check scenarios without running them and summarise what fbs understood
     ///
-    /// Reads each scenario, checks every unit, name and value, and prints a short summary:
+    /// Reads each scenario and the `fbs.toml` that applies to it, checks every unit, name and
+    /// value, and prints a short summary:
     /// sections, deck length and area, modes with their bending and coupled modal masses,
     /// load cases, analysis and checks. Every mistake of a file is reported at once, with
     /// its line, column and a hint.
@@ -175,7 +176,10 @@ fn check(args: &CheckArgs) -> Exit {
     let mut exit = Exit::Ok;
     let mut out = std::io::stdout().lock();
     for path in &args.files {
-        match crate::load(path) {
+        match crate::load(path).and_then(|loaded| {
+            crate::config::for_scenario(path)?;
+            Ok(loaded)
+        }) {
             Ok(loaded) => {
                 let _ = write!(out, "{}", crate::summary::summary(&loaded));
             }

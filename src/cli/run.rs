@@ -142,7 +142,7 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
         let config = if args.no_config {
             Config::default()
         } else {
-            match config_for(path) {
+            match config::for_scenario(path) {
                 Ok(c) => c,
                 Err(failure) => {
                     report(&failure);
@@ -175,25 +175,6 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
     }
     failed |= clashing_outputs(&planned);
     (!failed).then_some(planned)
-}
-
-/// The nearest `fbs.toml` above the scenario, or the defaults.
-fn config_for(scenario: &Path) -> Result<Config, crate::Failure> {
-    let folder = scenario
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let Some(found) = std::fs::canonicalize(folder)
-        .ok()
-        .and_then(|f| config::find(&f))
-    else {
-        return Ok(Config::default());
-    };
-    let shown = std::env::current_dir()
-        .ok()
-        .and_then(|cwd| found.strip_prefix(cwd).ok().map(Path::to_path_buf))
-        .unwrap_or_else(|| found.clone());
-    config::load(&found, &shown.display().to_string())
 }
 
 fn dedup(formats: &[Format]) -> Vec<Format> {
