@@ -19,8 +19,14 @@ pub fn render(report: &Report, styled: bool) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{} — {}", report.title, case_summary(report));
     for section in walker_sections(report) {
-        out.push('\n');
-        out.push_str(&walker_table(report, &section));
+        if walkers(report).any(|w| w.offset_m.is_none()) {
+            out.push('\n');
+            out.push_str(&walker_table(report, &section));
+        }
+        for sweep in sweeps(report) {
+            out.push('\n');
+            out.push_str(&sweep_table(&sweep, &section));
+        }
     }
     for case in &report.cases {
         if let CaseReport::Crowd(crowd) = case {
@@ -88,11 +94,88 @@ fn walker_label(w: &WalkerReport) -> String {
     }
 }
 
-fn walker_table(report: &Report, section: &str) -> String {
-    let walkers = report.cases.iter().filter_map(|c| match c {
+/// The single walkers of the report.
+fn walkers(report: &Report) -> impl Iterator<Item = &WalkerReport> + Clone {
+    report.cases.iter().filter_map(|c| match c {
         CaseReport::Pedestrian(w) => Some(w),
         CaseReport::Crowd(_) => None,
-    });
+    })
+}
+
+/// The offset sweeps: each case's walkers, one per offset, in order.
+fn sweeps(report: &Report) -> Vec<Vec<&WalkerReport>> {
+    let mut sweeps: Vec<Vec<&WalkerReport>> = Vec::new();
+    for w in walkers(report).filter(|w| w.offset_m.is_some()) {
+        match sweeps.iter_mut().find(|s| s[0].case == w.case) {
+            Some(sweep) => sweep.push(w),
+            None => sweeps.push(vec![w]),
+        }
+    }
+    sweeps
+}
+
+/// One row per offset of a sweep: the bending peak (the same at every point), the coupled
+/// peak at each point, and how far the factor estimate strays from coupled.
+fn sweep_table(sweep: &[&WalkerReport], section: &str) -> String {
+    let result = |w: &WalkerReport, method: &str| {
+        w.results
+            .iter()
+            .find(|r| r.section == section && r.method == method)
+            .cloned()
+    };
+    let Some(first) = sweep
+        .iter()
+        .find_map(|w| w.results.iter().find(|r| r.section == section))
+    else {
+        return String::new();
+    };
+    let points: Vec<&str> = first.points.iter().map(|(p, _)| p).collect();
+    let mut columns = vec![
+        ("d [m]".to_string(), Align::Right),
+        ("bending".into(), Align::Right),
+    ];
+    columns.extend(
+        points
+            .iter()
+            .map(|p| (format!("coupled {p}"), Align::Right)),
+    );
+    columns.push(("factors vs coupled".into(), Align::Right));
+    let mut table = Table::new(columns);
+    for w in sweep {
+        let peak = |r: &Option<MethodReport<f64>>, p: &str| {
+            r.as_ref()
+                .and_then(|r| r.points.get(p))
+                .and_then(|x| x.peak_accel)
+        };
+        let bending = result(w, "bending");
+        let coupled = result(w, "coupled");
+        let mut cells = vec![format!("{:+.2}", w.offset_m.unwrap_or(0.0))];
+        cells.push(peak(&bending, points[0]).map_or("—".into(), |v| sig(v, DIGITS)));
+        cells.extend(
+            points
+                .iter()
+                .map(|p| peak(&coupled, p).map_or("—".into(), |v| sig(v, DIGITS))),
+        );
+        let factors = result(w, "factors");
+        cells.push(
+            factors
+                .as_ref()
+                .and_then(|f| vs_coupled(f, coupled.as_ref()))
+                .map_or(String::new(), percent),
+        );
+        table.row(cells);
+    }
+    let mut out = format!(
+        "{} on {} paths, at {section}: peak acceleration [m/s²] by path offset d from G\n",
+        sweep[0].case,
+        sweep.len()
+    );
+    out.push_str(&table.render(0));
+    out
+}
+
+fn walker_table(report: &Report, section: &str) -> String {
+    let walkers = walkers(report).filter(|w| w.offset_m.is_none());
     let point_names: Vec<String> = walkers
         .clone()
         .flat_map(|w| w.results.iter().filter(|r| r.section == section))
