@@ -2,10 +2,10 @@
 //! bending-only against coupled, on one scale for all points, with the limits drawn.
 //!
 //! A crossing has thousands of samples and a few pixels per cycle, so each history is
-//! reduced to its running envelope: per pixel column, the minimum and maximum within two
-//! periods of the slowest mode (one period could fall between two peaks) ([`super::decimate`]). The coupled envelope is drawn as a
-//! filled band, bending-only as two lines, and each framework's largest |a| is marked. No
-//! peak is lost to the reduction.
+//! reduced to its running envelope: per column of 2 px, the minimum and maximum within a
+//! window of two periods of the slowest mode (one period could fall between two peaks), see
+//! [`super::decimate`]. The coupled envelope is drawn as a filled band, bending-only as two
+//! lines, and each framework's largest |a| is marked. No peak is lost to the reduction.
 
 use plotters::prelude::*;
 
@@ -22,19 +22,19 @@ const PANEL: u32 = 170;
 const AXIS: u32 = 52;
 /// Opacity of the coupled band.
 const BAND: f64 = 0.45;
-/// The histories of `walker` at `section`, one panel per point, `methods` compared; `period`
+/// The histories of `walker` at `section`, one panel per point, `methods` compared; `window`
 /// is the envelope's window, s.
 pub fn figure(
     walker: &WalkerReport,
     section: &str,
     points: &[Panel],
     methods: &[&str],
-    period: f64,
+    window: f64,
 ) -> Drawn<String> {
     let height = LEGEND + points.len() as u32 * (TITLE + PANEL) + AXIS;
     let name = format!("acceleration history {} {section}", walker.label());
     super::svg((WIDTH, height), &name, |root| {
-        draw(root, walker, section, points, methods, period)
+        draw(root, walker, section, points, methods, window)
     })
 }
 
@@ -44,7 +44,7 @@ fn draw(
     section: &str,
     points: &[Panel],
     methods: &[&str],
-    period: f64,
+    window: f64,
 ) -> Drawn {
     let history = |method: &str, point: &str| -> Option<&History> {
         walker
@@ -123,7 +123,8 @@ fn draw(
                 continue;
             };
             let look = method_look(m);
-            let env = running_envelope(&h.time, &h.accel, w as usize, period);
+            // A column every 2 px: the envelope is smooth over its window, and half the size.
+            let env = running_envelope(&h.time, &h.accel, w as usize / 2, window);
             let upper: Vec<(f64, f64)> = env
                 .time
                 .iter()
