@@ -124,6 +124,30 @@ fn out_writes_every_format_and_nothing_else() {
 }
 
 #[test]
+fn html_is_a_format_of_the_command_line_and_of_fbs_toml() {
+    let (_keep, dir) = project("check: peak accel at C < 0.7 m/s^2");
+    let out = fbs(
+        &dir,
+        &["run", "bridge.fbs", "--format", "html", "--out", "cli"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(files_in(&dir.join("cli")), ["bridge.html"]);
+    let html = std::fs::read_to_string(dir.join("cli/bridge.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    // Without `--out` the page goes to stdout, ready for a redirect.
+    let printed = fbs(&dir, &["run", "bridge.fbs", "--format", "html"]);
+    assert_eq!(text(&printed.stdout), html);
+    std::fs::write(
+        dir.join("fbs.toml"),
+        "[report]\nformats = [\"html\"]\nout = \"toml\"\n",
+    )
+    .unwrap();
+    let out = fbs(&dir, &["run", "bridge.fbs"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(files_in(&dir.join("toml")), ["bridge.html"]);
+}
+
+#[test]
 fn fbs_toml_sets_defaults_that_the_scenario_and_command_line_override() {
     let (_keep, dir) = project("rules en1990");
     std::fs::write(
