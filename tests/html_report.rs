@@ -62,6 +62,18 @@ fn the_example_report_draws_every_plot() {
         expected.push("walking speed against density flow");
     }
     assert_eq!(labels, expected);
+    // A walker's history holds the limits of the checks and rules that apply to it, not the
+    // crowd check.
+    let caption = html
+        .lines()
+        .find(|l| l.contains("<b>Figure 3.</b>"))
+        .unwrap();
+    assert!(
+        caption.contains("Limit 0.700 m/s²: EN1990-A2-VERT, check “EN 1990 A2 vertical comfort”.")
+    );
+    assert!(
+        caption.contains("Limit 1.00 m/s²: SETRA-COMFORT.") && !caption.contains("crowd, Setra")
+    );
     // Each plot drew its data: lines, shapes or cells beyond the frame and the text.
     for svg in page::svgs(&html) {
         let shapes = svg.matches("<polyline").count()

@@ -132,3 +132,48 @@ fn applies(c: &CheckReport, place: Place, methods: &[&str]) -> bool {
         && s.cases.iter().any(|x| x == place.case)
         && methods.contains(&s.method)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn panel(limits: &[f64]) -> Panel {
+        Panel {
+            name: "C".into(),
+            e: 2.19,
+            limits: limits
+                .iter()
+                .map(|&value| Limit {
+                    value,
+                    sources: vec!["EN1990-A2-VERT".into()],
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn limits_far_above_the_data_are_named_instead_of_drawn() {
+        let panels = [panel(&[0.7, 1.0])];
+        let scale = Scale::new(&panels, 0.0608);
+        assert!(!scale.drawn(&panels[0].limits[0]));
+        assert_eq!(scale.top(), 0.0608, "the axis stays on the data");
+        let keys = scale.keys();
+        assert_eq!(keys.len(), 1);
+        assert!(matches!(keys[0].0, Swatch::Note));
+        assert_eq!(
+            keys[0].1,
+            "limit 0.700, 1.00 m/s² off scale: 12× the largest value"
+        );
+    }
+
+    #[test]
+    fn limits_near_the_data_set_the_axis_and_get_a_legend_line() {
+        let panels = [panel(&[0.7]), panel(&[])];
+        let scale = Scale::new(&panels, 0.48);
+        assert!(scale.drawn(&panels[0].limits[0]));
+        assert_eq!(scale.top(), 0.7);
+        let keys = scale.keys();
+        assert_eq!(keys.len(), 1);
+        assert!(matches!(keys[0].0, Swatch::Limit));
+    }
+}

@@ -312,3 +312,50 @@ fn colour_bar(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::{ProfileReport, WalkerReport};
+
+    fn walker(offset: f64, coupled: Vec<f64>) -> WalkerReport {
+        WalkerReport {
+            case: "sweep".into(),
+            offset_m: Some(offset),
+            pacing_hz: 1.9,
+            step_length_m: 0.7,
+            dlf_extrapolated: false,
+            factors: Vec::new(),
+            results: Vec::new(),
+            histories: Vec::new(),
+            profiles: vec![ProfileReport {
+                section: "S1".into(),
+                e: vec![-1.0, 0.0, 1.0],
+                bending: Some(0.02),
+                coupled: Some(coupled),
+            }],
+        }
+    }
+
+    #[test]
+    fn the_grid_orders_offsets_and_compares_coupled_with_bending() {
+        let (a, b) = (
+            walker(1.0, vec![0.01, 0.02, 0.04]),
+            walker(-1.0, vec![0.02, 0.02, 0.02]),
+        );
+        let grid = Grid::of(&[&a, &b], "S1", vec![("G".into(), 0.0)]).unwrap();
+        assert_eq!(grid.d, [-1.0, 1.0]);
+        assert_eq!(grid.peaks[0], ("bending", vec![vec![0.02; 3]; 2]));
+        assert_eq!(grid.peaks[1].1[1], [0.01, 0.02, 0.04]);
+        let z = grid.relative_difference().unwrap();
+        let expected = [[0.0, 0.0, 0.0], [-50.0, 0.0, 100.0]];
+        for (row, want) in z.iter().zip(expected) {
+            for (v, w) in row.iter().zip(want) {
+                assert!((v - w).abs() < 1e-9, "{v} vs {w}");
+            }
+        }
+        // One offset is no map; an unknown section neither.
+        assert!(Grid::of(&[&a], "S1", Vec::new()).is_none());
+        assert!(Grid::of(&[&a, &b], "S9", Vec::new()).is_none());
+    }
+}
