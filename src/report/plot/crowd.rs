@@ -83,7 +83,7 @@ pub fn accelerations(
             let (panel, right) = rest.split_horizontally(w);
             rest = right;
             let (head, area) = panel.split_vertically(TITLE);
-            let what = format!("e = {} m", axes::tick_label(p.e, 0.01));
+            let what = format!("e = {} m", axes::signed(p.e));
             title(
                 &head,
                 &p.name,

@@ -102,7 +102,7 @@ fn draw(
             .iter()
             .filter_map(|m| peak_of(m, &p.name).map(|v| format!("{m} {}", sig(v, 3))))
             .collect();
-        let mut what = format!("e = {} m", axes::tick_label(p.e, 0.01));
+        let mut what = format!("e = {} m", axes::signed(p.e));
         if !peaks.is_empty() {
             what.push_str(&format!("   peak |a|: {} m/s²", peaks.join(", ")));
         }
