@@ -62,9 +62,15 @@ pub fn tick_label(value: f64, step: f64) -> String {
     }
 }
 
-/// An offset with its sign and two decimals: `+2.19`, `−1.81`.
+/// An offset with its sign and two decimals: `+2.19`, `−1.81`, and `0.00` for what rounds
+/// to zero.
 pub fn signed(x: f64) -> String {
-    format!("{x:+.2}").replacen('-', "−", 1)
+    let s = format!("{x:+.2}");
+    if s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_owned()
+    } else {
+        s.replacen('-', "−", 1)
+    }
 }
 
 #[cfg(test)]
@@ -103,6 +109,8 @@ mod tests {
     fn offsets_carry_their_sign() {
         assert_eq!(signed(2.19), "+2.19");
         assert_eq!(signed(-1.81), "−1.81");
+        assert_eq!(signed(0.0), "0.00");
+        assert_eq!(signed(-0.001), "0.00");
     }
 
     #[test]
