@@ -13,7 +13,10 @@ pub struct Checked<T>(T);
 
 impl<T> Checked<T> {
     /// Wraps a value the model stage has validated.
-    #[expect(dead_code, reason = "model::check, added with the front end, is the only caller")]
+    #[expect(
+        dead_code,
+        reason = "model::check, added with the front end, is the only caller"
+    )]
     pub(crate) fn new(value: T) -> Self {
         Checked(value)
     }

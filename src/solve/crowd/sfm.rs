@@ -1,0 +1,795 @@
+//! One step of the Social Force Model on the developed deck.
+//!
+//! Per unit mass, pedestrian i feels (Helbing & Molnár 1995; Helbing, Farkas & Vicsek 2000;
+//! Helbing et al. 2005):
+//!
+//! ```text
+//! dv_i/dt = (v⁰_i e⁰_i − v_i)/τ                                    driving
+//!         + Σ_j A [exp((2r − d_ij)/B) − exp((2r − d_c)/B)] w(φ_ij) n_ij   social, d_ij < d_c
+//!         + Σ_j (k/m_i) g(2r − d_ij) n_ij + (κ/m_i) g(2r − d_ij) Δv^t_ji t_ij   body, friction
+//!         + Σ_W A_w exp((r − d_iW)/B_w) n_iW + (k/m_i) g(r − d_iW) n_iW
+//!                − (κ/m_i) g(r − d_iW) (v_i · t_iW) t_iW                  deck edges A and C
+//! w(φ) = λ + (1 − λ)(1 + cos φ)/2,   g(z) = max(z, 0)
+//! ```
+//!
+//! with n_ij the unit vector from j to i, t_ij ⟂ n_ij, φ_ij the bearing of j seen from i's
+//! walking direction along the deck (w = 1 dead ahead, λ dead behind: the anisotropy that
+//! makes a crowd slow down at all, `crowd-model.md` §3.1), d_iW the perpendicular distance to
+//! an edge (piecewise linear in station).
+//!
+//! **Overtaking.** The desired direction e⁰_i is the walking axis unless a slower pedestrian
+//! blocks the way: the nearest pedestrian j ahead, within `lookahead` of body contact, whose
+//! body overlaps i's lateral extent (|Δy| < 2r) and who walks slower than v⁰_i − `pass_margin`.
+//! Then i considers the two passing lanes y_j ∓ (2r + `clearance`), keeps those inside the
+//! deck edges and free (no other pedestrian in the lane alongside i, and none ahead in it
+//! within the look-ahead that is itself slower than i wants to walk), and steers towards the
+//! free lane (the one it chose last time if still free, else the nearer), aiming to reach it
+//! when it draws level with j, at most `max_steer` off the axis. With no free lane it follows.
+//! This is the desired-direction choice of Moussaïd, Helbing & Theraulaz (2011) reduced to
+//! the three headings that matter in a unidirectional stream (straight on, pass left, pass
+//! right), and it is what lets fast walkers overtake slow ones at low density instead of
+//! queueing behind them (issue 5, item 2).
+//!
+//! The forces of all pedestrians are evaluated from the state at the start of the step
+//! (optionally in parallel: each pedestrian's sum runs over its neighbours in the grid's fixed
+//! order, so the result does not depend on the thread count); the update is then sequential,
+//! semi-implicit Euler: v ← v + a Δt, x ← x + v Δt.
+
+use rayon::prelude::*;
+
+use super::agents::Agents;
+use super::geometry::{Walls, WallsAt};
+use super::grid::Grid;
+use super::params::SfmParams;
+
+/// The step pipeline: scratch buffers only; the state is passed in.
+#[derive(Debug, Clone)]
+pub struct Sfm {
+    grid: Grid,
+    /// New velocities and overtaking sides, in the grid's sorted order.
+    vx: Vec<f64>,
+    vy: Vec<f64>,
+    side: Vec<i8>,
+}
+
+/// A pedestrian whose state turned non-finite (the NaN guard).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NonFinite {
+    pub agent: usize,
+}
+
+/// How far beyond the edge of the slower pedestrian's lane one aims, m, so that the steering
+/// ends once one is out of its way.
+const LANE_MARGIN: f64 = 0.05;
+
+/// A speed no pedestrian reaches, m/s: beyond it the integration has diverged.
+const DIVERGED_SPEED: f64 = 20.0;
+
+/// The edge repulsion is cut off this many ranges B_w beyond contact.
+const WALL_REACH: f64 = 10.0;
+
+/// Pedestrians per parallel work item.
+const CHUNK: usize = 64;
+
+impl Sfm {
+    pub fn new(walls: &Walls, params: &SfmParams) -> Self {
+        Sfm {
+            grid: Grid::new(walls, params.cutoff),
+            vx: Vec::new(),
+            vy: Vec::new(),
+            side: Vec::new(),
+        }
+    }
+
+    /// Advances the agents by one time step `params.dt`. Fails if any state turns non-finite.
+    pub fn step(
+        &mut self,
+        agents: &mut Agents,
+        walls: &Walls,
+        params: &SfmParams,
+        parallel: bool,
+    ) -> Result<(), NonFinite> {
+        let n = agents.len();
+        self.grid
+            .rebuild(&agents.x, &agents.y, &agents.vx, &agents.vy);
+        self.vx.resize(n, 0.0);
+        self.vy.resize(n, 0.0);
+        self.side.resize(n, 0);
+        let kernel = Kernel::new(&self.grid, agents, walls, params);
+        if parallel {
+            self.vx
+                .par_chunks_mut(CHUNK)
+                .zip(self.vy.par_chunks_mut(CHUNK))
+                .zip(self.side.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(c, ((vx, vy), side))| {
+                    let mut scratch = Scratch::default();
+                    for k in 0..vx.len() {
+                        (vx[k], vy[k], side[k]) = kernel.velocity(c * CHUNK + k, &mut scratch);
+                    }
+                });
+        } else {
+            let mut scratch = Scratch::default();
+            for p in 0..n {
+                (self.vx[p], self.vy[p], self.side[p]) = kernel.velocity(p, &mut scratch);
+            }
+        }
+        let dt = params.dt;
+        for (p, &i) in self.grid.order.iter().enumerate() {
+            let i = i as usize;
+            agents.vx[i] = self.vx[p];
+            agents.vy[i] = self.vy[p];
+            agents.side[i] = self.side[p];
+            agents.x[i] += agents.vx[i] * dt;
+            agents.y[i] += agents.vy[i] * dt;
+            // Non-finite, or faster than anyone walks or is pushed: the integration diverged.
+            if !(agents.x[i].is_finite()
+                && agents.y[i].is_finite()
+                && agents.vx[i] * agents.vx[i] + agents.vy[i] * agents.vy[i]
+                    <= DIVERGED_SPEED * DIVERGED_SPEED)
+            {
+                return Err(NonFinite { agent: i });
+            }
+            if agents.x[i] < walls.start() || agents.x[i] >= walls.end() {
+                agents.x[i] = walls.wrap(agents.x[i]);
+                reenter(agents, i, walls, params.radius);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A pedestrian who has just left one end of the deck enters at the other. Its lateral offset
+/// is kept when that place is inside the edges there and free; otherwise it takes the nearest
+/// free offset (in 5 cm steps), or the nearest one inside the edges if none is free.
+fn reenter(agents: &mut Agents, i: usize, walls: &Walls, r: f64) {
+    let w = walls.at(agents.x[i]);
+    let (lo, hi) = (w.a + r, w.c - r);
+    let y = agents.y[i].clamp(lo, hi.max(lo));
+    let free = |y: f64| {
+        (0..agents.len()).all(|j| {
+            let dx = walls.separation(agents.x[i], agents.x[j]);
+            let dy = agents.y[j] - y;
+            j == i || dx * dx + dy * dy >= 4.0 * r * r
+        })
+    };
+    let step = 0.05;
+    let found = (0..)
+        .map(|k| k as f64 * step)
+        .take_while(|&off| y - off >= lo || y + off <= hi)
+        .flat_map(|off| [y - off, y + off])
+        .find(|&c| (lo..=hi).contains(&c) && free(c));
+    agents.y[i] = found.unwrap_or(y);
+}
+
+/// Neighbours within the cutoff buffered per pedestrian before their forces are summed.
+const NEAR: usize = 32;
+
+/// The most pedestrians near one's passing lanes that are looked at; beyond (over 10 ped/m²)
+/// one does not try to overtake.
+const LANES: usize = 128;
+
+/// Per-thread buffers of the force evaluation, reused from one pedestrian to the next.
+#[derive(Default)]
+struct Scratch {
+    /// The neighbours within the cutoff, as (sorted position, Δx, Δy).
+    near: [(u32, f64, f64); NEAR],
+    lanes: Lanes,
+}
+
+/// The pedestrians near one's passing lanes, as (lateral offset, speed along one's walking
+/// direction, or −∞ when alongside).
+struct Lanes {
+    entries: [(f64, f64); LANES],
+    len: usize,
+}
+
+impl Default for Lanes {
+    fn default() -> Self {
+        Lanes {
+            entries: [(0.0, 0.0); LANES],
+            len: 0,
+        }
+    }
+}
+
+impl Lanes {
+    /// Branch-free: the entry is kept only if `keep`.
+    fn push(&mut self, keep: bool, y: f64, u: f64) {
+        if self.len < LANES {
+            self.entries[self.len] = (y, u);
+            self.len += keep as usize;
+        }
+    }
+
+    fn entries(&self) -> &[(f64, f64)] {
+        &self.entries[..self.len.min(LANES)]
+    }
+
+    fn overflow(&self) -> bool {
+        self.len >= LANES
+    }
+}
+
+/// One pedestrian's sums over its neighbours: the explicit acceleration and the contact
+/// Jacobians Σ k n nᵀ/m and Σ κ g t tᵀ/m, each as (xx, xy, yy).
+#[derive(Default)]
+struct Accum {
+    pre: f64,
+    shift: f64,
+    k_m: f64,
+    kappa_m: f64,
+    fx: f64,
+    fy: f64,
+    stiff: [f64; 3],
+    damp: [f64; 3],
+}
+
+impl Accum {
+    /// Adds the social, body and friction forces of the buffered neighbours `(q, dx, dy)`.
+    fn interact(&mut self, k: &Kernel, sigma: f64, vxi: f64, vyi: f64, near: &[(u32, f64, f64)]) {
+        let g = k.grid;
+        let lambda = k.p.anisotropy;
+        for &(q, dx, dy) in near {
+            let q = q as usize;
+            let d = (dx * dx + dy * dy).sqrt();
+            let inv_d = 1.0 / d;
+            let (nx, ny) = (-dx * inv_d, -dy * inv_d);
+            let w = lambda + (1.0 - lambda) * 0.5 * (1.0 + sigma * dx * inv_d);
+            let social = (self.pre * exp(-d * k.inv_b) - self.shift) * w;
+            self.fx += social * nx;
+            self.fy += social * ny;
+            if d < k.two_r {
+                let overlap = k.two_r - d;
+                let (tx, ty) = (-ny, nx);
+                let dvt = (g.vx[q] - vxi) * tx + (g.vy[q] - vyi) * ty;
+                self.fx += self.k_m * overlap * nx + self.kappa_m * overlap * dvt * tx;
+                self.fy += self.k_m * overlap * ny + self.kappa_m * overlap * dvt * ty;
+                self.contact(nx, ny, overlap);
+            }
+        }
+    }
+
+    /// Adds a contact of normal `n` and depth `overlap` to the Jacobians.
+    fn contact(&mut self, nx: f64, ny: f64, overlap: f64) {
+        self.stiff[0] += self.k_m * nx * nx;
+        self.stiff[1] += self.k_m * nx * ny;
+        self.stiff[2] += self.k_m * ny * ny;
+        let c = self.kappa_m * overlap;
+        // t = (−n_y, n_x): t tᵀ = [[n_y², −n_x n_y], [−n_x n_y, n_x²]].
+        self.damp[0] += c * ny * ny;
+        self.damp[1] -= c * nx * ny;
+        self.damp[2] += c * nx * nx;
+    }
+}
+
+/// The force evaluation of one step: read-only views and the constants it needs.
+struct Kernel<'a> {
+    grid: &'a Grid,
+    agents: &'a Agents,
+    walls: &'a Walls,
+    p: &'a SfmParams,
+    len: f64,
+    half_len: f64,
+    two_r: f64,
+    rc2: f64,
+    inv_b: f64,
+    /// A·exp(2r/B) and A·exp((2r − d_c)/B): the social force is pre · exp(−d/B) − shift.
+    pre: f64,
+    shift: f64,
+    /// Centre-to-centre reach of the look-ahead, m.
+    look: f64,
+    /// Half-width of one's lane: a pedestrian ahead nearer than this laterally is in the way.
+    lane: f64,
+    /// Offsets of the near and far passing lanes from the slower pedestrian, m.
+    near: f64,
+    far: f64,
+    /// How far to the side the passing lanes' occupants can be, m.
+    side: f64,
+    tan_steer: f64,
+    /// exp(−WALL_REACH), the edge repulsion's shift.
+    wall_shift: f64,
+}
+
+impl<'a> Kernel<'a> {
+    fn new(grid: &'a Grid, agents: &'a Agents, walls: &'a Walls, p: &'a SfmParams) -> Self {
+        let inv_b = 1.0 / p.range;
+        let two_r = 2.0 * p.radius;
+        let lane = two_r + p.clearance;
+        Kernel {
+            grid,
+            agents,
+            walls,
+            p,
+            len: walls.length(),
+            half_len: 0.5 * walls.length(),
+            two_r,
+            rc2: p.cutoff * p.cutoff,
+            inv_b,
+            pre: p.strength * (two_r * inv_b).exp(),
+            shift: p.strength * ((two_r - p.cutoff) * inv_b).exp(),
+            look: p.lookahead + two_r,
+            lane,
+            near: lane + LANE_MARGIN,
+            far: lane + LANE_MARGIN + two_r,
+            side: 2.0 * lane + LANE_MARGIN + 2.0 * two_r,
+            tan_steer: p.max_steer.tan(),
+            wall_shift: (-WALL_REACH).exp(),
+        }
+    }
+
+    /// The separation `to − from` around the ring.
+    fn dx(&self, from: f64, to: f64) -> f64 {
+        let d = to - from;
+        let wrap = if d > self.half_len { -self.len } else { 0.0 };
+        d + if d < -self.half_len { self.len } else { wrap }
+    }
+
+    /// The velocity at the end of the step and the overtaking side of the pedestrian at
+    /// sorted position `p`.
+    ///
+    /// The contact forces are far stiffer than the rest (k/m ≈ 1600 s⁻², κ·g/m up to several
+    /// hundred s⁻¹), so they and the relaxation are taken linearly implicitly in one's own
+    /// velocity and position (Baraff & Witkin 1998, restricted to the pedestrian's own 2 × 2
+    /// block): with J_v = −I/τ − Σ κ g t tᵀ/m and J_x = −Σ k n nᵀ/m,
+    /// (I − Δt J_v − Δt² J_x) v⁺ = v + Δt (a − J_v v), a the explicit acceleration.
+    fn velocity(&self, p: usize, scratch: &mut Scratch) -> (f64, f64, i8) {
+        let g = self.grid;
+        let prm = self.p;
+        let i = g.order[p] as usize;
+        let (xi, yi, vxi, vyi) = (g.x[p], g.y[p], g.vx[p], g.vy[p]);
+        let sigma = self.agents.dir[i];
+        let v0 = self.agents.v0[i];
+        let inv_m = 1.0 / self.agents.mass[i];
+        let (k_m, kappa_m) = (prm.body_stiffness * inv_m, prm.friction * inv_m);
+        // The space one needs ahead grows with one's speed (up to the desired speed): the
+        // bodies count τ_a·|v| larger in the exponent.
+        let speed = (vxi * vxi + vyi * vyi).sqrt();
+        let scale = exp(prm.speed_extent * speed.min(v0) * self.inv_b);
+        let mut acc = Accum {
+            pre: self.pre * scale,
+            shift: self.shift * scale,
+            k_m,
+            kappa_m,
+            ..Accum::default()
+        };
+        // Broad phase, branch-free: the neighbours within the cutoff go to a small buffer and
+        // the nearest pedestrian ahead in one's lane (within the look-ahead) is kept.
+        let near = &mut scratch.near;
+        let mut m = 0;
+        let (mut lead, mut lead_ahead) = (usize::MAX, self.look);
+        let reach = prm.cutoff;
+        let (back, front) = if sigma > 0.0 {
+            (reach, reach.max(self.look))
+        } else {
+            (reach.max(self.look), reach)
+        };
+        // Everyone who could sit in a passing lane, as (lateral offset, speed along one's
+        // walking direction, or −∞ when alongside); `lanes.len() == LANES` means overflow.
+        let lanes = &mut scratch.lanes;
+        lanes.len = 0;
+        for range in g.cover(xi, yi, back, front, reach.max(self.side)) {
+            for q in range {
+                let dx = self.dx(xi, g.x[q]);
+                let dy = g.y[q] - yi;
+                let ahead = sigma * dx;
+                let closer = (ahead > 0.0) & (ahead < lead_ahead) & (dy.abs() < self.lane);
+                lead_ahead = if closer { ahead } else { lead_ahead };
+                lead = if closer { q } else { lead };
+                near[m] = (q as u32, dx, dy);
+                m += ((dx * dx + dy * dy < self.rc2) & (q != p)) as usize;
+                if m == NEAR {
+                    acc.interact(self, sigma, vxi, vyi, near);
+                    m = 0;
+                }
+                let u = if ahead <= self.two_r {
+                    f64::NEG_INFINITY
+                } else {
+                    sigma * g.vx[q]
+                };
+                lanes.push(
+                    (ahead >= -self.two_r) & (ahead <= self.look) & (q != p),
+                    g.y[q],
+                    u,
+                );
+            }
+        }
+        acc.interact(self, sigma, vxi, vyi, &near[..m]);
+        let lead = (lead != usize::MAX).then_some((lead, lead_ahead));
+        // Deck edges A (below) and C (above), at their perpendicular distances.
+        let w = self.walls.at(xi);
+        for (d, nx, ny) in [
+            ((yi - w.a) * w.norm_a, -w.slope_a * w.norm_a, w.norm_a),
+            ((w.c - yi) * w.norm_c, w.slope_c * w.norm_c, -w.norm_c),
+        ] {
+            // Cut off where it has fallen to e⁻¹⁰ of its contact value, shifted to vanish there.
+            let z = (prm.radius - d) / prm.wall_range;
+            let mut f = if z > -WALL_REACH {
+                prm.wall_strength * (exp(z) - self.wall_shift)
+            } else {
+                0.0
+            };
+            let mut ft = 0.0;
+            if d < prm.radius {
+                let overlap = prm.radius - d;
+                f += k_m * overlap;
+                ft = -kappa_m * overlap * (vxi * -ny + vyi * nx);
+                acc.contact(nx, ny, overlap);
+            }
+            acc.fx += f * nx - ft * ny;
+            acc.fy += f * ny + ft * nx;
+        }
+        let (ux, uy, side) = match lead {
+            Some((j, ahead)) => self.overtake(p, i, v0, j, ahead, &w, lanes),
+            None => (sigma, 0.0, 0),
+        };
+        let Accum {
+            fx,
+            fy,
+            stiff,
+            damp,
+            ..
+        } = acc;
+        let fx = fx + (v0 * ux - vxi) / prm.tau;
+        let fy = fy + (v0 * uy - vyi) / prm.tau;
+        // (I − Δt J_v − Δt² J_x) v⁺ = v + Δt (a − J_v v), solved by Cramer's rule.
+        let dt = prm.dt;
+        let relax = dt / prm.tau;
+        let m = [
+            1.0 + relax + dt * damp[0] + dt * dt * stiff[0],
+            dt * damp[1] + dt * dt * stiff[1],
+            1.0 + relax + dt * damp[2] + dt * dt * stiff[2],
+        ];
+        let rx = vxi + dt * fx + relax * vxi + dt * (damp[0] * vxi + damp[1] * vyi);
+        let ry = vyi + dt * fy + relax * vyi + dt * (damp[1] * vxi + damp[2] * vyi);
+        let det = m[0] * m[2] - m[1] * m[1];
+        (
+            (m[2] * rx - m[1] * ry) / det,
+            (m[0] * ry - m[1] * rx) / det,
+            side,
+        )
+    }
+
+    /// The desired velocity per unit desired speed, and the overtaking side, of pedestrian
+    /// `i` (sorted position `p`) whose nearest pedestrian ahead in its lane is `j`, `ahead`
+    /// metres ahead; `others` are the pedestrians near the passing lanes.
+    #[allow(clippy::too_many_arguments)]
+    fn overtake(
+        &self,
+        p: usize,
+        i: usize,
+        v0: f64,
+        j: usize,
+        ahead: f64,
+        w: &WallsAt,
+        others: &Lanes,
+    ) -> (f64, f64, i8) {
+        let g = self.grid;
+        let prm = self.p;
+        let sigma = self.agents.dir[i];
+        let memory = self.agents.side[i];
+        let u_lead = sigma * g.vx[j];
+        if u_lead >= v0 - prm.pass_margin || others.overflow() {
+            return (sigma, 0.0, memory);
+        }
+        let yi = g.y[p];
+        let two_r = self.two_r;
+        // Passing lanes: beside the slower pedestrian towards A and C, then one body further
+        // out; each allows the speed of its slowest pedestrian ahead, or one's own desired
+        // speed, and someone alongside closes it. (The slower pedestrian itself is never in
+        // them: they are more than a body away from it.)
+        let yj = g.y[j];
+        let lanes = [yj - self.near, yj + self.near, yj - self.far, yj + self.far];
+        let mut speed = lanes.map(|y| {
+            if y - prm.radius >= w.a && y + prm.radius <= w.c {
+                v0
+            } else {
+                f64::NEG_INFINITY
+            }
+        });
+        for &(yq, u) in others.entries() {
+            for (s, y) in speed.iter_mut().zip(lanes) {
+                *s = if (yq - y).abs() < two_r { s.min(u) } else { *s };
+            }
+        }
+        // A far lane is reached through the near one on its side: no one may be alongside there.
+        for k in 0..2 {
+            if speed[k] == f64::NEG_INFINITY {
+                speed[k + 2] = f64::NEG_INFINITY;
+            }
+        }
+        // The fastest lane that beats following by the margin; among equals the near lane,
+        // then the side chosen last time, then the nearer lane.
+        let key = |k: usize| {
+            let toward = if k % 2 == 0 { -1 } else { 1 };
+            (speed[k], k < 2, toward == memory, -(lanes[k] - yi).abs())
+        };
+        let Some(best) = (0..4)
+            .filter(|&k| speed[k] > u_lead + prm.pass_margin)
+            .max_by(|&a, &b| {
+                key(a)
+                    .partial_cmp(&key(b))
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+        else {
+            return (sigma, 0.0, memory);
+        };
+        // Keep one's desired speed along the deck and add the lateral velocity that reaches
+        // the lane when drawing level with the slower pedestrian, at most tan(max_steer) v⁰.
+        let dy = lanes[best] - yi;
+        let slope = (dy.abs() / (ahead - two_r).max(prm.radius)).min(self.tan_steer);
+        (
+            sigma,
+            slope * dy.signum(),
+            if best % 2 == 0 { -1 } else { 1 },
+        )
+    }
+}
+
+/// e^x to 1e-15 relative, by pure arithmetic: faster than the C library's `exp` and the same
+/// on every platform, so the forces are reproducible bit for bit across machines.
+///
+/// x = (16 k + j) ln 2 / 16 + r with |r| ≤ ln 2 / 32; e^x = 2^k · 2^(j/16) · e^r, e^r by its
+/// Taylor series to r⁶/6! (truncation below 5e-16 relative) evaluated in Estrin's scheme.
+/// Arguments are clamped to [−700, 700], beyond which no force of the model reaches.
+#[inline]
+fn exp(x: f64) -> f64 {
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵², rounds to the nearest integer
+    // ln 2 / 16 split (fdlibm's ln 2 halves over 16) so that n · HI is exact for |n| < 2²¹.
+    const LN2_16_HI: f64 = 6.931_471_803_691_238e-1 / 16.0;
+    const LN2_16_LO: f64 = 1.908_214_929_270_587_7e-10 / 16.0;
+    const TWO_J16: [f64; 16] = [
+        1.0,
+        1.044_273_782_427_413_8,
+        1.090_507_732_665_257_7,
+        1.138_788_634_756_691_6,
+        1.189_207_115_002_721,
+        1.241_857_812_073_484,
+        1.296_839_554_651_009_6,
+        1.354_255_546_936_892_7,
+        std::f64::consts::SQRT_2,
+        1.476_826_145_939_499_3,
+        1.542_210_825_407_940_7,
+        1.610_490_331_949_254_3,
+        1.681_792_830_507_429,
+        1.756_252_160_373_299_5,
+        1.834_008_086_409_342_4,
+        1.915_206_561_397_147_4,
+    ];
+    let x = x.clamp(-700.0, 700.0);
+    let n = (x * (16.0 * std::f64::consts::LOG2_E) + ROUND) - ROUND;
+    let r = (x - n * LN2_16_HI) - n * LN2_16_LO;
+    let n = n as i64;
+    let (k, j) = (n >> 4, (n & 15) as usize);
+    let r2 = r * r;
+    const C3: f64 = 1.0 / 6.0;
+    const C4: f64 = 1.0 / 24.0;
+    const C5: f64 = 1.0 / 120.0;
+    const C6: f64 = 1.0 / 720.0;
+    let p = (1.0 + r) + r2 * ((0.5 + r * C3) + r2 * ((C4 + r * C5) + r2 * C6));
+    p * TWO_J16[j] * f64::from_bits(((k + 1023) as u64) << 52)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::crowd::{JobId, Population};
+
+    #[test]
+    fn the_arithmetic_exponential_matches_the_library_one() {
+        for k in -70_000..=10_000 {
+            let x = k as f64 * 1e-2 + 0.003_7;
+            let rel = (exp(x) - x.exp()).abs() / x.exp();
+            assert!(rel < 4e-15, "exp({x}): {rel:e}");
+        }
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(exp(-1e9), (-700f64).exp());
+    }
+
+    fn walker(x: f64, y: f64, v0: f64) -> Agents {
+        Agents {
+            x: vec![x],
+            y: vec![y],
+            vx: vec![0.0],
+            vy: vec![0.0],
+            v0: vec![v0],
+            dir: vec![1.0],
+            mass: vec![75.0],
+            side: vec![0],
+        }
+    }
+
+    fn push(a: &mut Agents, x: f64, y: f64, v0: f64) {
+        a.x.push(x);
+        a.y.push(y);
+        a.vx.push(v0);
+        a.vy.push(0.0);
+        a.v0.push(v0);
+        a.dir.push(1.0);
+        a.mass.push(75.0);
+        a.side.push(0);
+    }
+
+    #[test]
+    fn a_lone_walker_relaxes_to_its_desired_speed_with_time_constant_tau() {
+        // On the centreline of a wide deck the edge forces are below 1e-30 m/s²: the motion is
+        // dv/dt = (v⁰ − v)/τ, whose implicit Euler solution is v_n = v⁰ (1 − (1 + Δt/τ)^−n).
+        let walls = Walls::rectangle(100.0, 20.0);
+        let params = SfmParams::default();
+        let mut a = walker(0.0, 0.0, 1.3);
+        let mut sfm = Sfm::new(&walls, &params);
+        let n = 20;
+        for _ in 0..n {
+            sfm.step(&mut a, &walls, &params, false).unwrap();
+        }
+        let discrete = 1.3 * (1.0 - (1.0 + params.dt / params.tau).powi(-n));
+        assert!(
+            (a.vx[0] - discrete).abs() < 1e-12,
+            "{} vs {discrete}",
+            a.vx[0]
+        );
+        assert_eq!(a.vy[0], 0.0);
+        // And it converges to the continuous solution at first order in Δt.
+        let t = n as f64 * params.dt;
+        let exact = 1.3 * (1.0 - (-t / params.tau).exp());
+        let mut errors = vec![];
+        for halvings in 0..3 {
+            let p = SfmParams {
+                dt: params.dt / f64::from(1 << halvings),
+                ..params
+            };
+            let mut a = walker(0.0, 0.0, 1.3);
+            let mut sfm = Sfm::new(&walls, &p);
+            for _ in 0..(n << halvings) {
+                sfm.step(&mut a, &walls, &p, false).unwrap();
+            }
+            errors.push((a.vx[0] - exact).abs());
+        }
+        for e in errors.windows(2) {
+            let ratio = e[0] / e[1];
+            assert!((ratio - 2.0).abs() < 0.1, "error ratio {ratio}");
+        }
+    }
+
+    #[test]
+    fn an_edge_pushes_a_walker_away_and_the_centreline_is_an_equilibrium() {
+        let walls = Walls::rectangle(100.0, 3.0);
+        let params = SfmParams::default();
+        let mut sfm = Sfm::new(&walls, &params);
+        let mut a = walker(0.0, 0.0, 1.3);
+        push(&mut a, 50.0, 1.25, 1.3);
+        for _ in 0..200 {
+            sfm.step(&mut a, &walls, &params, false).unwrap();
+        }
+        assert!(a.y[0].abs() < 1e-12);
+        // 5 cm from edge C the walker is pushed in, and settles where the repulsion has died
+        // away: A_w exp((r − d)/B_w) < 1e-3 m/s² beyond d = r + B_w ln(5000).
+        assert!(a.y[1] < 1.25);
+        let d = 1.5 - a.y[1];
+        assert!(d > params.radius && d < 1.0, "{d}");
+    }
+
+    #[test]
+    fn a_faster_walker_overtakes_a_slower_one_without_losing_speed() {
+        let walls = Walls::rectangle(200.0, 3.5);
+        let params = SfmParams::default();
+        let mut sfm = Sfm::new(&walls, &params);
+        let mut a = walker(10.0, 0.0, 1.6);
+        a.vx[0] = 1.6;
+        push(&mut a, 15.0, 0.0, 1.1);
+        let steps = (30.0 / params.dt) as usize;
+        let mut travelled = 0.0;
+        for _ in 0..steps {
+            sfm.step(&mut a, &walls, &params, false).unwrap();
+            travelled += a.vx[0] * params.dt;
+        }
+        let mean = travelled / (steps as f64 * params.dt);
+        assert!(a.x[0] > a.x[1] + 5.0, "the fast walker is still behind");
+        assert!(mean > 0.98 * 1.6, "mean speed {mean}");
+        assert!((a.vx[1] - 1.1).abs() < 0.01);
+    }
+
+    #[test]
+    fn without_anisotropy_or_steering_the_crowd_walks_at_its_mean_desired_speed() {
+        // With λ = 1 and no speed-dependent extent the pair forces are reciprocal.
+        // crowd-model.md §3.1: reciprocal pair forces cancel, so with walls parallel to the
+        // flow and a ring, d⟨v⟩/dt = (⟨v⁰⟩ − ⟨v⟩)/τ (up to the rare contact forces, which are
+        // reciprocal as forces but not as accelerations).
+        let walls = Walls::rectangle(83.0, 3.5);
+        let params = SfmParams {
+            anisotropy: 1.0,
+            speed_extent: 0.0,
+            max_steer: 0.0,
+            ..SfmParams::default()
+        };
+        let job = JobId {
+            case: 0,
+            density: 0,
+            run: 0,
+        };
+        let n = (1.0 * walls.area()).round() as usize;
+        let mut a =
+            Agents::populate(&walls, n, &Population::paper(), &params, &mut job.rng(3)).unwrap();
+        let mut sfm = Sfm::new(&walls, &params);
+        let mut sum = 0.0;
+        let steps = (40.0 / params.dt) as usize;
+        for k in 0..steps {
+            sfm.step(&mut a, &walls, &params, false).unwrap();
+            if k >= steps / 2 {
+                sum += a.vx.iter().sum::<f64>();
+            }
+        }
+        let mean = sum / (n * (steps - steps / 2)) as f64;
+        let mean_v0 = a.v0.iter().sum::<f64>() / n as f64;
+        assert!((mean / mean_v0 - 1.0).abs() < 0.005, "{mean} vs {mean_v0}");
+    }
+
+    #[test]
+    fn parallel_and_sequential_steps_agree_bit_for_bit() {
+        let walls = Walls::rectangle(83.0, 3.5);
+        let params = SfmParams::default();
+        let job = JobId {
+            case: 0,
+            density: 0,
+            run: 0,
+        };
+        let n = (1.2 * walls.area()).round() as usize;
+        let start =
+            Agents::populate(&walls, n, &Population::paper(), &params, &mut job.rng(5)).unwrap();
+        let run = |parallel: bool| {
+            let mut a = start.clone();
+            let mut sfm = Sfm::new(&walls, &params);
+            for _ in 0..100 {
+                sfm.step(&mut a, &walls, &params, parallel).unwrap();
+            }
+            a
+        };
+        assert_eq!(run(true), run(false));
+    }
+
+    #[test]
+    fn leavers_reenter_at_the_start_keeping_their_offset() {
+        let walls = Walls::rectangle(20.0, 3.0);
+        let params = SfmParams::default();
+        let mut sfm = Sfm::new(&walls, &params);
+        let mut a = walker(19.99, 0.7, 1.3);
+        a.vx[0] = 1.3;
+        sfm.step(&mut a, &walls, &params, false).unwrap();
+        assert!(a.x[0] < 0.1 && a.x[0] >= 0.0, "{}", a.x[0]);
+        assert!((a.y[0] - 0.7).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_leaver_finding_its_place_taken_moves_to_the_nearest_free_offset() {
+        // The deck is narrower at its start than at its end, so the leaver's offset is taken.
+        let walls = Walls::new(vec![0.0, 20.0], vec![-1.0, -2.0], vec![1.0, 2.0]);
+        let params = SfmParams::default();
+        let mut a = walker(19.99, 1.7, 1.3);
+        a.vx[0] = 1.3;
+        push(&mut a, 0.05, 0.8, 0.0);
+        reenter_after_step(&mut a, &walls, &params);
+        let dx = walls.separation(a.x[0], a.x[1]);
+        let d = dx.hypot(a.y[0] - a.y[1]);
+        assert!(d >= 2.0 * params.radius, "overlap: {d}");
+        assert!(a.y[0] + params.radius <= 1.0 + 1e-12);
+    }
+
+    fn reenter_after_step(a: &mut Agents, walls: &Walls, params: &SfmParams) {
+        a.x[0] = walls.wrap(a.x[0] + a.vx[0] * params.dt);
+        reenter(a, 0, walls, params.radius);
+    }
+
+    #[test]
+    fn a_diverging_state_is_reported_with_its_pedestrian() {
+        let walls = Walls::rectangle(20.0, 3.0);
+        let params = SfmParams::default();
+        let mut sfm = Sfm::new(&walls, &params);
+        let mut a = walker(1.0, 0.0, 1.3);
+        push(&mut a, 5.0, 0.0, 1.3);
+        a.vy[1] = f64::NAN;
+        assert_eq!(
+            sfm.step(&mut a, &walls, &params, false),
+            Err(NonFinite { agent: 1 })
+        );
+    }
+}
