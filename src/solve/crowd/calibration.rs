@@ -1,4 +1,20 @@
 //! Calibration of the Social Force Model to Weidmann's speed–density law.
+//!
+//! **Target.** With desired speeds N(1.34, 0.26) m/s, the steady mean walking speed at every
+//! density 0.2, 0.3 … 1.5 ped/m² within ±5 % of Weidmann's (1993)
+//! v(ρ) = 1.34 (1 − exp(−1.913 (1/ρ − 1/5.4))) m/s (issue 5, item 2).
+//!
+//! **Steady mean walking speed** (the `mean_speed` of a [`super::Realisation`]): the mean,
+//! over every SFM step that ends in the analysed window and over every pedestrian on the deck,
+//! of the velocity component along the deck in the pedestrian's own walking direction; the
+//! window is the study's, a 20 s warm-up then 120 s. Per density the table averages it over
+//! the runs. (On a ring every pedestrian is counted at every instant, so this is the
+//! space-mean speed, the one in q = ρ v.)
+//!
+//! **How to rerun.** [`speed_density_table`] with [`Setup::corridor`] (the 83 m × 3.5 m
+//! corridor the parameters were fitted on) or with [`Setup::on`] a scenario's deck. The
+//! `crowd_study` bench prints both tables:
+//! `cargo bench --bench crowd_study -- calibrate [runs]`.
 
 use rayon::prelude::*;
 
@@ -9,13 +25,18 @@ pub fn weidmann(density: f64) -> f64 {
     1.34 * (1.0 - (-1.913 * (1.0 / density - 1.0 / 5.4)).exp())
 }
 
+/// The paper's densities 0.2, 0.3 … 1.5 ped/m² (Section 4.2).
+pub fn paper_densities() -> Vec<f64> {
+    (2..=15).map(|k| f64::from(k) / 10.0).collect()
+}
+
 /// One density of a speed–density table.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Row {
     /// ρ, ped/m².
     pub density: f64,
     pub n_pedestrians: usize,
-    /// Steady mean walking speed ([`super::Realisation::mean_speed`]) averaged over the runs, m/s.
+    /// Steady mean walking speed averaged over the runs, m/s.
     pub measured: f64,
     /// Standard deviation of the per-run mean speeds, m/s.
     pub sd: f64,
@@ -23,6 +44,8 @@ pub struct Row {
     pub weidmann: f64,
     /// measured / weidmann − 1.
     pub error: f64,
+    /// Mean pacing frequency of the heel strikes in the window, averaged over the runs, Hz.
+    pub mean_pacing: f64,
 }
 
 /// What a speed–density table is measured on.
@@ -36,14 +59,32 @@ pub struct Setup {
     pub seed: u64,
 }
 
-/// The paper's densities 0.2, 0.3 … 1.5 ped/m².
-pub fn paper_densities() -> Vec<f64> {
-    (2..=15).map(|k| k as f64 / 10.0).collect()
+impl Setup {
+    /// The calibration corridor: 83 m × 3.5 m, the paper's crowd and densities, the study's
+    /// 20 s + 120 s window, seed 1.
+    pub fn corridor(runs: u32) -> Self {
+        Setup::on(Walls::rectangle(83.0, 3.5), runs)
+    }
+
+    /// The same on other walls (a scenario's deck: [`Walls::from_deck`]).
+    pub fn on(walls: Walls, runs: u32) -> Self {
+        Setup {
+            walls,
+            population: Population::paper(),
+            window: Window {
+                warmup: 20.0,
+                duration: 120.0,
+            },
+            densities: paper_densities(),
+            runs,
+            seed: 1,
+        }
+    }
 }
 
 /// Measures the steady mean walking speed at every density, `runs` realisations each, in
 /// parallel (realisation `r` of density `k` uses [`JobId`] `{ case: 0, density: k, run: r }`
-/// with `seed`), and compares it with Weidmann.
+/// with `setup.seed`), and compares it with Weidmann.
 pub fn speed_density_table(params: &SfmParams, setup: &Setup) -> Result<Vec<Row>, JobError> {
     let jobs: Vec<JobId> = (0..setup.densities.len() as u32)
         .flat_map(|density| {
@@ -54,41 +95,63 @@ pub fn speed_density_table(params: &SfmParams, setup: &Setup) -> Result<Vec<Row>
             })
         })
         .collect();
-    let speeds: Vec<(usize, f64)> = jobs
+    let runs: Vec<(usize, f64, f64)> = jobs
         .par_iter()
         .map(|&job| {
-            let rho = setup.densities[job.density as usize];
             realise(
                 &setup.walls,
                 &setup.population,
-                rho,
+                setup.densities[job.density as usize],
                 setup.window,
                 params,
                 &mut job.rng(setup.seed),
                 false,
             )
-            .map(|r| (r.n_pedestrians, r.mean_speed))
+            .map(|r| (r.n_pedestrians, r.mean_speed, r.mean_pacing))
             .map_err(|error| JobError { job, error })
         })
         .collect::<Result<_, _>>()?;
-    let runs = setup.runs as usize;
+    let n = setup.runs.max(1) as usize;
     Ok(setup
         .densities
         .iter()
-        .zip(speeds.chunks(runs))
+        .zip(runs.chunks(n))
         .map(|(&density, chunk)| {
-            let mean = chunk.iter().map(|c| c.1).sum::<f64>() / runs as f64;
-            let var =
-                chunk.iter().map(|c| (c.1 - mean).powi(2)).sum::<f64>() / (runs.max(2) - 1) as f64;
+            let speeds: Vec<f64> = chunk.iter().map(|c| c.1).collect();
+            let stats = super::stats::Stats::of(&speeds);
             let weidmann = weidmann(density);
             Row {
                 density,
                 n_pedestrians: chunk[0].0,
-                measured: mean,
-                sd: var.sqrt(),
+                measured: stats.mean,
+                sd: stats.sd,
                 weidmann,
-                error: mean / weidmann - 1.0,
+                error: stats.mean / weidmann - 1.0,
+                mean_pacing: chunk.iter().map(|c| c.2).sum::<f64>() / chunk.len() as f64,
             }
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weidmann_reference_values() {
+        // crowd-model.md §4, derived from the formula.
+        let table = [
+            (0.2, 1.340),
+            (0.5, 1.298),
+            (1.0, 1.058),
+            (1.2, 0.952),
+            (1.5, 0.807),
+        ];
+        for (rho, v) in table {
+            assert!((weidmann(rho) - v).abs() < 5e-4, "{rho}: {}", weidmann(rho));
+        }
+        assert!(weidmann(5.4).abs() < 1e-12);
+        assert_eq!(paper_densities().len(), 14);
+        assert!((paper_densities()[13] - 1.5).abs() < 1e-15);
+    }
 }

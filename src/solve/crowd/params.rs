@@ -70,12 +70,12 @@ pub struct SfmParams {
 impl Default for SfmParams {
     fn default() -> Self {
         SfmParams {
-            tau: 0.5,
-            strength: 16.88,
-            range: 0.2014,
-            anisotropy: 0.51,
-            speed_extent: 0.098,
-            cutoff: 0.4 + 4.0 * 0.2014,
+            tau: 0.38,
+            strength: 18.4,
+            range: 0.2,
+            anisotropy: 0.6,
+            speed_extent: 0.22,
+            cutoff: 0.4 + 4.0 * 0.2,
             radius: 0.2,
             body_stiffness: 1.2e5,
             friction: 2.4e5,

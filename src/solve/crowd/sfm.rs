@@ -4,36 +4,50 @@
 //! Helbing et al. 2005):
 //!
 //! ```text
-//! dv_i/dt = (v⁰_i e⁰_i − v_i)/τ                                    driving
-//!         + Σ_j A [exp((2r − d_ij)/B) − exp((2r − d_c)/B)] w(φ_ij) n_ij   social, d_ij < d_c
-//!         + Σ_j (k/m_i) g(2r − d_ij) n_ij + (κ/m_i) g(2r − d_ij) Δv^t_ji t_ij   body, friction
-//!         + Σ_W A_w exp((r − d_iW)/B_w) n_iW + (k/m_i) g(r − d_iW) n_iW
-//!                − (κ/m_i) g(r − d_iW) (v_i · t_iW) t_iW                  deck edges A and C
-//! w(φ) = λ + (1 − λ)(1 + cos φ)/2,   g(z) = max(z, 0)
+//! dv_i/dt = (v⁰_i u_i − v_i)/τ                                               driving
+//!   + Σ_j A [e^((2r + τ_a s_i − d_ij)/B) − e^((2r + τ_a s_i − d_c)/B)] w(φ_ij) n_ij   social
+//!   + Σ_j (k/m_i) g(2r − d_ij) n_ij + (κ/m_i) g(2r − d_ij) Δv^t_ji t_ij            body, friction
+//!   + Σ_W A_w [e^((r − d_iW)/B_w) − e^−10] n_iW + (k/m_i) g(r − d_iW) n_iW
+//!         − (κ/m_i) g(r − d_iW) (v_i · t_iW) t_iW                                 edges A and C
+//! w(φ) = λ + (1 − λ)(1 + cos φ)/2,   s_i = min(|v_i|, v⁰_i),   g(z) = max(z, 0)
 //! ```
 //!
-//! with n_ij the unit vector from j to i, t_ij ⟂ n_ij, φ_ij the bearing of j seen from i's
-//! walking direction along the deck (w = 1 dead ahead, λ dead behind: the anisotropy that
-//! makes a crowd slow down at all, `crowd-model.md` §3.1), d_iW the perpendicular distance to
-//! an edge (piecewise linear in station).
+//! n_ij is the unit vector from j to i and t_ij ⟂ n_ij; φ_ij is the bearing of j seen from
+//! i's walking direction along the deck: w = 1 dead ahead and λ dead behind. This anisotropy
+//! is what makes a crowd slow down at all (`crowd-model.md` §3.1). The social force acts
+//! within the cutoff d_c and is shifted to vanish there; the edge force is cut off where it
+//! has fallen to e⁻¹⁰ of its contact value, and d_iW is the perpendicular distance to an
+//! edge, which is piecewise linear in station.
 //!
-//! **Overtaking.** The desired direction e⁰_i is the walking axis unless a slower pedestrian
-//! blocks the way: the nearest pedestrian j ahead, within `lookahead` of body contact, whose
-//! body overlaps i's lateral extent (|Δy| < 2r) and who walks slower than v⁰_i − `pass_margin`.
-//! Then i considers the two passing lanes y_j ∓ (2r + `clearance`), keeps those inside the
-//! deck edges and free (no other pedestrian in the lane alongside i, and none ahead in it
-//! within the look-ahead that is itself slower than i wants to walk), and steers towards the
-//! free lane (the one it chose last time if still free, else the nearer), aiming to reach it
-//! when it draws level with j, at most `max_steer` off the axis. With no free lane it follows.
-//! This is the desired-direction choice of Moussaïd, Helbing & Theraulaz (2011) reduced to
-//! the three headings that matter in a unidirectional stream (straight on, pass left, pass
-//! right), and it is what lets fast walkers overtake slow ones at low density instead of
-//! queueing behind them (issue 5, item 2).
+//! The term τ_a s_i is a speed-dependent extent. A pedestrian needs more room ahead the faster
+//! it walks, as in the GCFM's a = a_min + τ_a v (Chraibi, Seyfried & Schadschneider 2010) and
+//! Seyfried et al.'s (2005) headway of 0.36 m + 1.06 s × v. In a dense crowd people walk
+//! slowly and keep closer, which flattens the high-density end of the speed–density curve the
+//! way Weidmann's law does. Without the term, the plain exponential is several times too
+//! steep there (`crowd-model.md` §3.2: B would have to be ≈ 0.7 m).
 //!
-//! The forces of all pedestrians are evaluated from the state at the start of the step
-//! (optionally in parallel: each pedestrian's sum runs over its neighbours in the grid's fixed
-//! order, so the result does not depend on the thread count); the update is then sequential,
-//! semi-implicit Euler: v ← v + a Δt, x ← x + v Δt.
+//! **Overtaking.** The desired velocity v⁰_i u_i is v⁰_i along the walking axis unless a
+//! slower pedestrian is in the way. That pedestrian j is the nearest one ahead, within
+//! `lookahead` of body contact, laterally nearer than 2r + `clearance` (its lane), and slower
+//! than v⁰_i − `pass_margin`. Then i weighs four passing lanes: y_j ∓ (2r + `clearance` +
+//! 5 cm) beside j, and one body further out. A lane must lie inside the deck edges, and nobody
+//! may be alongside i in it (for the outer lanes, in the inner lane on that side either). Each
+//! lane allows the speed of its slowest pedestrian ahead within the look-ahead, capped at v⁰_i.
+//! i takes the lane that allows the most, if that beats following j by the margin; ties go to
+//! the near lane, then to the side chosen last time, then to the nearer lane. i keeps v⁰_i along
+//! the deck and adds the lateral velocity that reaches the lane by the time it draws level with
+//! j, at most v⁰_i tan(`max_steer`). With no better lane, it follows j. This is the lane-change
+//! incentive of MOBIL (Kesting, Treiber & Helbing 2007) applied to the desired-direction
+//! choice of Moussaïd, Helbing & Theraulaz (2011). It is what lets fast walkers overtake slow
+//! ones at low density instead of queueing behind them (issue 5, item 2).
+//!
+//! **Integration.** All pedestrians' forces are evaluated from the state at the start of the
+//! step. This can run in parallel: each pedestrian's sum runs over its neighbours in the grid's
+//! fixed order, so the result does not depend on the thread count. The update is then
+//! sequential: v⁺ from the linearly implicit Euler step of [`Kernel::velocity`], then
+//! x⁺ = x + Δt v⁺. The body, friction and near-contact social forces are stiff (k/m ≈ 1600 s⁻²).
+//! Taken explicitly they made a 50 ms step blow up within a second; taken implicitly they are
+//! stable at any step.
 
 use rayon::prelude::*;
 
@@ -223,6 +237,8 @@ struct Accum {
     fy: f64,
     stiff: [f64; 3],
     damp: [f64; 3],
+    /// Σ s n nᵀ v_j over the stiffnesses: the neighbours' own motion during the step.
+    pull: [f64; 2],
 }
 
 impl Accum {
@@ -239,22 +255,35 @@ impl Accum {
             let social = (self.pre * exp(-d * k.inv_b) - self.shift) * w;
             self.fx += social * nx;
             self.fy += social * ny;
+            // The repulsion stiffens as 1/B towards contact: its radial part joins J_x.
+            let (vjx, vjy) = (g.vx[q], g.vy[q]);
+            self.stiffen((social + self.shift * w) * k.inv_b, nx, ny, vjx, vjy);
             if d < k.two_r {
                 let overlap = k.two_r - d;
                 let (tx, ty) = (-ny, nx);
                 let dvt = (g.vx[q] - vxi) * tx + (g.vy[q] - vyi) * ty;
                 self.fx += self.k_m * overlap * nx + self.kappa_m * overlap * dvt * tx;
                 self.fy += self.k_m * overlap * ny + self.kappa_m * overlap * dvt * ty;
-                self.contact(nx, ny, overlap);
+                self.contact(nx, ny, overlap, vjx, vjy);
             }
         }
     }
 
-    /// Adds a contact of normal `n` and depth `overlap` to the Jacobians.
-    fn contact(&mut self, nx: f64, ny: f64, overlap: f64) {
-        self.stiff[0] += self.k_m * nx * nx;
-        self.stiff[1] += self.k_m * nx * ny;
-        self.stiff[2] += self.k_m * ny * ny;
+    /// Adds a radial stiffness `s` (per unit mass, along n) towards a body moving at `v_j` to
+    /// J_x: it acts on the separation, x_i⁺ − x_j⁺ ≈ x_i − x_j + Δt (v_i⁺ − v_j).
+    fn stiffen(&mut self, s: f64, nx: f64, ny: f64, vjx: f64, vjy: f64) {
+        let (xx, xy, yy) = (s * nx * nx, s * nx * ny, s * ny * ny);
+        self.stiff[0] += xx;
+        self.stiff[1] += xy;
+        self.stiff[2] += yy;
+        self.pull[0] += xx * vjx + xy * vjy;
+        self.pull[1] += xy * vjx + yy * vjy;
+    }
+
+    /// Adds a contact of normal `n` and depth `overlap` with a body moving at `v_j` to the
+    /// Jacobians.
+    fn contact(&mut self, nx: f64, ny: f64, overlap: f64, vjx: f64, vjy: f64) {
+        self.stiffen(self.k_m, nx, ny, vjx, vjy);
         let c = self.kappa_m * overlap;
         // t = (−n_y, n_x): t tᵀ = [[n_y², −n_x n_y], [−n_x n_y, n_x²]].
         self.damp[0] += c * ny * ny;
@@ -328,11 +357,15 @@ impl<'a> Kernel<'a> {
     /// The velocity at the end of the step and the overtaking side of the pedestrian at
     /// sorted position `p`.
     ///
-    /// The contact forces are far stiffer than the rest (k/m ≈ 1600 s⁻², κ·g/m up to several
-    /// hundred s⁻¹), so they and the relaxation are taken linearly implicitly in one's own
-    /// velocity and position (Baraff & Witkin 1998, restricted to the pedestrian's own 2 × 2
-    /// block): with J_v = −I/τ − Σ κ g t tᵀ/m and J_x = −Σ k n nᵀ/m,
-    /// (I − Δt J_v − Δt² J_x) v⁺ = v + Δt (a − J_v v), a the explicit acceleration.
+    /// The stiff terms are taken linearly implicitly in one's own velocity and position. This is
+    /// Baraff & Witkin (1998), restricted to the pedestrian's own 2 × 2 block, with the
+    /// neighbours moving on at their current velocities. The stiff terms are the relaxation,
+    /// the sliding friction (κ g/m up to several hundred s⁻¹), the body force (k/m ≈ 1600 s⁻²)
+    /// and the radial stiffness of the social repulsion (its magnitude over B). With
+    /// J_v = −I/τ − Σ κ g t tᵀ/m and J_x = −Σ_j K_j, where K_j = (k/m + f_ij/B) n nᵀ:
+    /// (I − Δt J_v − Δt² J_x) v⁺ = v + Δt (a − J_v v) + Δt² Σ_j K_j v_j,
+    /// where a is the explicit acceleration. Alone on the deck this is the implicit Euler step of
+    /// the relaxation, v⁺ = (v + Δt v⁰ u/τ)/(1 + Δt/τ).
     fn velocity(&self, p: usize, scratch: &mut Scratch) -> (f64, f64, i8) {
         let g = self.grid;
         let prm = self.p;
@@ -414,7 +447,7 @@ impl<'a> Kernel<'a> {
                 let overlap = prm.radius - d;
                 f += k_m * overlap;
                 ft = -kappa_m * overlap * (vxi * -ny + vyi * nx);
-                acc.contact(nx, ny, overlap);
+                acc.contact(nx, ny, overlap, 0.0, 0.0);
             }
             acc.fx += f * nx - ft * ny;
             acc.fy += f * ny + ft * nx;
@@ -428,6 +461,7 @@ impl<'a> Kernel<'a> {
             fy,
             stiff,
             damp,
+            pull,
             ..
         } = acc;
         let fx = fx + (v0 * ux - vxi) / prm.tau;
@@ -440,8 +474,10 @@ impl<'a> Kernel<'a> {
             dt * damp[1] + dt * dt * stiff[1],
             1.0 + relax + dt * damp[2] + dt * dt * stiff[2],
         ];
-        let rx = vxi + dt * fx + relax * vxi + dt * (damp[0] * vxi + damp[1] * vyi);
-        let ry = vyi + dt * fy + relax * vyi + dt * (damp[1] * vxi + damp[2] * vyi);
+        let rx =
+            vxi + dt * fx + relax * vxi + dt * (damp[0] * vxi + damp[1] * vyi) + dt * dt * pull[0];
+        let ry =
+            vyi + dt * fy + relax * vyi + dt * (damp[1] * vxi + damp[2] * vyi) + dt * dt * pull[1];
         let det = m[0] * m[2] - m[1] * m[1];
         (
             (m[2] * rx - m[1] * ry) / det,
@@ -499,10 +535,22 @@ impl<'a> Kernel<'a> {
             }
         }
         // The fastest lane that beats following by the margin; among equals the near lane,
-        // then the side chosen last time, then the nearer lane.
+        // then the side chosen last time, then the nearer lane. Someone coming the other way
+        // is passed keeping to the right (towards A when walking up the stations, towards C
+        // walking down) whenever a lane there beats following: the convention that sorts a
+        // counter-flow into lanes (Helbing & Molnár 1995).
+        let oncoming = self.agents.dir[g.order[j] as usize] != sigma;
+        let right = if sigma > 0.0 { 0 } else { 1 };
         let key = |k: usize| {
             let toward = if k % 2 == 0 { -1 } else { 1 };
-            (speed[k], k < 2, toward == memory, -(lanes[k] - yi).abs())
+            let keep_right = oncoming && k % 2 == right;
+            (
+                keep_right,
+                speed[k],
+                k < 2,
+                toward == memory,
+                -(lanes[k] - yi).abs(),
+            )
         };
         let Some(best) = (0..4)
             .filter(|&k| speed[k] > u_lead + prm.pass_margin)

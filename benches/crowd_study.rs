@@ -1,0 +1,136 @@
+//! Whole crowd studies, timed once (a criterion bench would repeat them for an hour).
+//!
+//! - `cargo bench --bench crowd_study` (or `-- study [runs]`): the paper's study on the
+//!   Bumerang-like deck, 14 densities × 150 runs × (20 s warm-up + 120 s), every realisation
+//!   simulated with its footsteps, in parallel over realisations; prints the wall time.
+//! - `cargo bench --bench crowd_study -- calibrate [runs]`: the speed–density tables on the
+//!   calibration corridor and on the Bumerang-like deck (default 16 runs per density).
+//! - `cargo bench --bench crowd_study -- timestep [runs]`: the same table at the default SFM
+//!   time step and at half of it, with the mean pacing, on the corridor (default 16 runs).
+
+use std::time::Instant;
+
+use fbs::solve::crowd::calibration::{Setup, paper_densities, speed_density_table};
+use fbs::solve::crowd::{JobId, Population, SfmParams, Walls, Window, realise};
+use rayon::prelude::*;
+
+#[path = "../tests/support/bumerang.rs"]
+mod bumerang;
+
+fn main() {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let mode = args.first().map(String::as_str).unwrap_or("study");
+    let runs = |default: u32| args.get(1).and_then(|r| r.parse().ok()).unwrap_or(default);
+    match mode {
+        "study" => study(runs(150)),
+        "calibrate" => calibrate(runs(16)),
+        "timestep" => timestep(runs(16)),
+        other => eprintln!("unknown mode `{other}`: study, calibrate or timestep"),
+    }
+}
+
+fn study(runs: u32) {
+    let params = SfmParams::default();
+    let walls = Walls::from_deck(&bumerang::deck());
+    let window = Window {
+        warmup: 20.0,
+        duration: 120.0,
+    };
+    let densities = paper_densities();
+    let jobs: Vec<JobId> = (0..densities.len() as u32)
+        .flat_map(|density| {
+            (0..runs).map(move |run| JobId {
+                case: 0,
+                density,
+                run,
+            })
+        })
+        .collect();
+    let start = Instant::now();
+    let out: Vec<(usize, usize)> = jobs
+        .par_iter()
+        .map(|job| {
+            let r = realise(
+                &walls,
+                &Population::paper(),
+                densities[job.density as usize],
+                window,
+                &params,
+                &mut job.rng(1),
+                true,
+            )
+            .expect("realisation");
+            (r.n_pedestrians, r.footfalls.len())
+        })
+        .collect();
+    let wall = start.elapsed().as_secs_f64();
+    let steps = ((window.warmup + window.duration) / params.dt).round();
+    let agent_steps: f64 = out.iter().map(|o| o.0 as f64 * steps).sum();
+    let footfalls: usize = out.iter().map(|o| o.1).sum();
+    println!(
+        "{} realisations ({} densities × {runs} runs) on the Bumerang-like deck, {:.0} s each: \
+         {wall:.1} s wall on {} threads",
+        jobs.len(),
+        densities.len(),
+        window.warmup + window.duration,
+        rayon::current_num_threads()
+    );
+    println!(
+        "{:.3e} agent-steps ({:.2} M/s), {footfalls} footfalls",
+        agent_steps,
+        agent_steps / wall / 1e6
+    );
+}
+
+fn print(title: &str, rows: &[fbs::solve::crowd::calibration::Row]) {
+    println!("{title}");
+    println!("  ρ (ped/m²)    N   measured (m/s)  sd    Weidmann  error   pacing (Hz)");
+    for r in rows {
+        println!(
+            "  {:>9.1} {:>5} {:>10.3} {:>9.3} {:>9.3} {:>+6.1} % {:>9.3}",
+            r.density,
+            r.n_pedestrians,
+            r.measured,
+            r.sd,
+            r.weidmann,
+            100.0 * r.error,
+            r.mean_pacing
+        );
+    }
+    let worst = rows.iter().map(|r| r.error.abs()).fold(0.0, f64::max);
+    println!("  worst |error| {:.1} %", 100.0 * worst);
+}
+
+fn calibrate(runs: u32) {
+    let params = SfmParams::default();
+    for (title, setup) in [
+        ("83 m × 3.5 m corridor", Setup::corridor(runs)),
+        (
+            "Bumerang-like deck",
+            Setup::on(Walls::from_deck(&bumerang::deck()), runs),
+        ),
+    ] {
+        let start = Instant::now();
+        let rows = speed_density_table(&params, &setup).expect("calibration");
+        print(
+            &format!(
+                "{title}, {runs} runs ({:.0} s)",
+                start.elapsed().as_secs_f64()
+            ),
+            &rows,
+        );
+    }
+}
+
+fn timestep(runs: u32) {
+    let base = SfmParams::default();
+    let setup = Setup::corridor(runs);
+    for dt in [base.dt, base.dt / 2.0] {
+        let params = SfmParams { dt, ..base };
+        let rows = speed_density_table(&params, &setup).expect("calibration");
+        print(&format!("corridor, Δt = {dt} s, {runs} runs"), &rows);
+    }
+}
