@@ -9,10 +9,32 @@
 //!
 //! The code is a pipeline; each stage is a module whose output is the next one's input:
 //!
-//! 1. [`model`]: the checked scenario in SI units, [`model::Checked`]`<`[`model::Scenario`]`>`.
-//! 2. [`solve`]: load models, modal integration and the frameworks.
-//! 3. [`assess`]: user checks and design-code rules.
+//! 1. [`syntax::parse`]: text → [`syntax::ast::File`], every node with its byte span.
+//! 2. [`model::check`]: syntax tree → [`model::Checked`]`<`[`model::Scenario`]`>` in SI units,
+//!    or every [`diag::Diagnostic`] of the file. [`load`] runs steps 1 and 2 on a file.
+//! 3. [`plan::plan`]: load cases → independent [`plan::Job`]s, each with its own seed.
+//! 4. [`solve::run`]: jobs → [`solve::JobResult`]s (load models, modal integration, the
+//!    bending / coupled / factor frameworks), in job order whatever the thread count.
+//! 5. [`assess::assess`]: user checks and design-code rules → [`assess::Assessment`], a
+//!    verdict with its reasons.
+//! 6. [`report::build`] → [`report::Report`], rendered by [`report::render`] as text, JSON
+//!    or Markdown.
+//!
+//! [`syntax::fmt::format`] prints a syntax tree back in the canonical layout (`fbs fmt`);
+//! [`config`] reads `fbs.toml`.
 
 pub mod assess;
+pub mod cli;
+pub mod config;
+pub mod diag;
+mod load;
 pub mod model;
+pub mod pipeline;
+pub mod plan;
+pub mod report;
 pub mod solve;
+pub mod source;
+pub mod summary;
+pub mod syntax;
+
+pub use load::{Failure, Loaded, check, load, read};

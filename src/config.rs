@@ -1,0 +1,434 @@
+//! `fbs.toml`: project defaults found by walking up from the scenario's folder (like ruff's
+//! configuration): report formats, output folder and rule selection.
+//!
+//! ```toml
+//! [report]
+//! formats = ["text", "json", "markdown"]
+//! out = "reports"            # relative to this file
+//!
+//! [rules]
+//! select = ["en1990", "setra"]
+//! extend-select = ["HIVOSS-FREQ"]
+//! ignore = ["SETRA-FREQ"]
+//!
+//! [rules.setra]              # options of a rule set
+//! class = "II"
+//! comfort = "mean"
+//! ```
+//!
+//! Precedence: command line > scenario > `fbs.toml`. Every unknown key or value is an error at
+//! its location; all errors of the file are reported together.
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use crate::Failure;
+use crate::assess::rules::registry;
+use crate::assess::rules::selection::Layer;
+use crate::diag::{Code, Diagnostic, Problem, did_you_mean, suggest};
+use crate::report::Format;
+use crate::source::{SourceId, Sources, Span, read_text};
+
+/// The file name looked for.
+pub const FILE_NAME: &str = "fbs.toml";
+
+/// A loaded `fbs.toml`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Config {
+    /// Default report formats, when given.
+    pub formats: Option<Vec<Format>>,
+    /// Default output folder, resolved against the folder of `fbs.toml`.
+    pub out: Option<PathBuf>,
+    /// Rule selection, the lowest-precedence layer.
+    pub rules: Layer,
+}
+
+/// The nearest `fbs.toml` in `dir` or one of its ancestors (give a canonical `dir` to walk
+/// past the current folder).
+pub fn find(dir: &Path) -> Option<PathBuf> {
+    dir.ancestors()
+        .map(|d| d.join(FILE_NAME))
+        .find(|candidate| candidate.is_file())
+}
+
+/// The configuration that applies to a scenario: the nearest `fbs.toml` above its folder,
+/// named in diagnostics relative to the current folder; the defaults when there is none.
+pub fn for_scenario(scenario: &Path) -> Result<Config, Failure> {
+    let folder = scenario
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let Some(found) = std::fs::canonicalize(folder).ok().and_then(|f| find(&f)) else {
+        return Ok(Config::default());
+    };
+    let shown = std::env::current_dir()
+        .ok()
+        .and_then(|cwd| found.strip_prefix(cwd).ok().map(Path::to_path_buf))
+        .unwrap_or_else(|| found.clone());
+    load(&found, &shown.display().to_string())
+}
+
+/// Reads and validates an `fbs.toml`; `shown` is how diagnostics name the file.
+pub fn load(path: &Path, shown: &str) -> Result<Config, Failure> {
+    let text = read_text(path).map_err(|e| Failure {
+        sources: Sources::in_memory(shown, String::new()),
+        diagnostics: vec![e.problem(shown, false).at(SourceId::SCENARIO, Span::at(0))],
+    })?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    parse(&text, base).map_err(|diagnostics| Failure {
+        sources: Sources::in_memory(shown, text),
+        diagnostics,
+    })
+}
+
+/// Validates the text of an `fbs.toml` whose folder is `base`: every error, in reading order.
+pub fn parse(text: &str, base: &Path) -> Result<Config, Vec<Diagnostic>> {
+    let root = DeTable::parse(text).map_err(|e| {
+        let span = e.span().unwrap_or(0..0);
+        let problem = Problem::new(
+            Code::Syntax,
+            format!("fbs.toml is not valid TOML: {}", e.message()),
+            "here",
+            "see https://toml.io for the syntax; fbs.toml holds [report] and [rules] tables",
+        );
+        vec![at(problem, span)]
+    })?;
+    let mut reader = Reader { errors: Vec::new() };
+    let mut config = Config::default();
+    for (key, value) in root.get_ref() {
+        match key.get_ref().as_ref() {
+            "report" => reader.report(value, base, &mut config),
+            "rules" => reader.rules(value, &mut config.rules),
+            other => reader.unknown_key(key, other, &["report", "rules"]),
+        }
+    }
+    if reader.errors.is_empty() {
+        Ok(config)
+    } else {
+        // TOML tables iterate in key order; report in reading order.
+        reader.errors.sort_by_key(|e| e.span.range().start);
+        Err(reader.errors)
+    }
+}
+
+fn at(problem: Problem, span: Range<usize>) -> Diagnostic {
+    problem.at(SourceId::SCENARIO, Span::new(span.start, span.end))
+}
+
+/// Walks the spanned TOML tree, collecting every error.
+struct Reader {
+    errors: Vec<Diagnostic>,
+}
+
+type Value<'i> = Spanned<DeValue<'i>>;
+
+impl Reader {
+    fn push(&mut self, span: Range<usize>, problem: Problem) {
+        self.errors.push(at(problem, span));
+    }
+
+    fn unknown_key(&mut self, key: &Spanned<std::borrow::Cow<str>>, name: &str, known: &[&str]) {
+        let help = did_you_mean(name, "the keys here", known.iter().copied());
+        let problem = Problem::new(
+            Code::ConfigKey,
+            format!("unknown key `{name}`"),
+            "not a setting of fbs",
+            help,
+        );
+        self.push(key.span(), problem);
+    }
+
+    fn wrong_type(&mut self, value: &Value, what: &str, expected: &str) {
+        let found = value.get_ref().type_str();
+        let problem = Problem::new(
+            Code::ConfigValue,
+            format!("`{what}` must be {expected}, found {found}"),
+            format!("expected {expected}"),
+            format!("write `{what}` as {expected}"),
+        );
+        self.push(value.span(), problem);
+    }
+
+    fn table<'v, 'i>(&mut self, value: &'v Value<'i>, what: &str) -> Option<&'v DeTable<'i>> {
+        let table = value.get_ref().as_table();
+        if table.is_none() {
+            self.wrong_type(value, what, "a table");
+        }
+        table
+    }
+
+    fn string<'v>(&mut self, value: &'v Value, what: &str) -> Option<&'v str> {
+        let s = value.get_ref().as_str();
+        if s.is_none() {
+            self.wrong_type(value, what, "a string");
+        }
+        s
+    }
+
+    /// A list of strings, each with its span.
+    fn strings<'v>(&mut self, value: &'v Value, what: &str) -> Vec<(&'v str, Range<usize>)> {
+        let Some(items) = value.get_ref().as_array() else {
+            self.wrong_type(value, what, "a list of strings");
+            return Vec::new();
+        };
+        items
+            .iter()
+            .filter_map(|item| self.string(item, what).map(|s| (s, item.span())))
+            .collect()
+    }
+
+    fn report(&mut self, value: &Value, base: &Path, config: &mut Config) {
+        let Some(table) = self.table(value, "report") else {
+            return;
+        };
+        for (key, value) in table {
+            match key.get_ref().as_ref() {
+                "formats" => {
+                    let mut formats = Vec::new();
+                    for (word, span) in self.strings(value, "formats") {
+                        match Format::from_keyword(word) {
+                            Some(f) if !formats.contains(&f) => formats.push(f),
+                            Some(_) => self.push(
+                                span,
+                                Problem::new(
+                                    Code::ConfigValue,
+                                    format!("`{word}` is listed twice"),
+                                    "again here",
+                                    "list each format once",
+                                ),
+                            ),
+                            None => {
+                                let known = Format::ALL.map(Format::keyword);
+                                let help = did_you_mean(word, "the formats", known);
+                                let problem = Problem::new(
+                                    Code::ConfigValue,
+                                    format!("unknown report format `{word}`"),
+                                    "not a format",
+                                    help,
+                                );
+                                self.push(span, problem);
+                            }
+                        }
+                    }
+                    config.formats = Some(formats);
+                }
+                "out" => {
+                    if let Some(dir) = self.string(value, "out") {
+                        config.out = Some(base.join(dir));
+                    }
+                }
+                other => self.unknown_key(key, other, &["formats", "out"]),
+            }
+        }
+    }
+
+    fn rules(&mut self, value: &Value, layer: &mut Layer) {
+        let Some(table) = self.table(value, "rules") else {
+            return;
+        };
+        let sets = registry::SETS.iter().map(|s| s.name);
+        let known: Vec<&str> = ["select", "extend-select", "ignore"]
+            .into_iter()
+            .chain(sets)
+            .collect();
+        for (key, value) in table {
+            let name = key.get_ref().as_ref();
+            match name {
+                "select" => layer.select = Some(self.selectors(value, name)),
+                "extend-select" => layer.extend_select = self.selectors(value, name),
+                "ignore" => layer.ignore = self.selectors(value, name),
+                _ => match registry::set(name) {
+                    Some(set) => {
+                        let options = self.set_options(value, set);
+                        layer.options.push((set.name.to_owned(), options));
+                    }
+                    None => self.unknown_key(key, name, &known),
+                },
+            }
+        }
+    }
+
+    fn selectors(&mut self, value: &Value, what: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        for (selector, span) in self.strings(value, what) {
+            if registry::select(selector).is_empty() {
+                let help = match suggest(selector, registry::selectors()) {
+                    Some(s) => format!("did you mean `{s}`? `fbs rules` lists every rule"),
+                    None => "a selector is a rule set, a rule code or a code prefix; `fbs rules` lists them".into(),
+                };
+                let problem = Problem::new(
+                    Code::UnknownRule,
+                    format!("unknown rule selector `{selector}`"),
+                    "no rule matches",
+                    help,
+                );
+                self.push(span, problem);
+            } else {
+                out.push(selector.to_owned());
+            }
+        }
+        out
+    }
+
+    fn set_options(&mut self, value: &Value, set: &registry::SetInfo) -> Vec<(String, String)> {
+        let Some(table) = self.table(value, set.name) else {
+            return Vec::new();
+        };
+        let keys: Vec<&str> = set.options.iter().map(|o| o.key).collect();
+        let mut out = Vec::new();
+        for (key, value) in table {
+            let name = key.get_ref().as_ref();
+            let Some(spec) = set.options.iter().find(|o| o.key == name) else {
+                let help = if keys.is_empty() {
+                    format!("`{}` has no options; remove the table", set.name)
+                } else {
+                    did_you_mean(name, "its options", keys.iter().copied())
+                };
+                let problem = Problem::new(
+                    Code::UnknownOption,
+                    format!("`{}` has no option `{name}`", set.name),
+                    "unknown option",
+                    help,
+                );
+                self.push(key.span(), problem);
+                continue;
+            };
+            let Some(v) = self.string(value, name) else {
+                continue;
+            };
+            match spec
+                .values
+                .iter()
+                .find(|known| known.eq_ignore_ascii_case(v))
+            {
+                Some(known) => out.push((name.to_owned(), (*known).to_owned())),
+                None => {
+                    let help = did_you_mean(v, "the values", spec.values.iter().copied());
+                    let problem = Problem::new(
+                        Code::UnknownOption,
+                        format!("`{v}` is not a {} {name}", set.name),
+                        "unknown value",
+                        help,
+                    );
+                    self.push(value.span(), problem);
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_ok(text: &str) -> Config {
+        parse(text, Path::new("/project")).expect("valid")
+    }
+
+    fn messages(text: &str) -> Vec<String> {
+        parse(text, Path::new("/p"))
+            .expect_err("invalid")
+            .iter()
+            .map(|e| e.message.clone())
+            .collect()
+    }
+
+    #[test]
+    fn a_full_configuration_reads_into_a_layer() {
+        let c = parse_ok(
+            r#"
+            [report]
+            formats = ["json", "markdown"]
+            out = "reports"
+            [rules]
+            select = ["en1990"]
+            extend-select = ["SETRA-FREQ"]
+            ignore = ["EN1990-A2-FREQ"]
+            [rules.setra]
+            class = "II"
+            "#,
+        );
+        assert_eq!(c.formats, Some(vec![Format::Json, Format::Markdown]));
+        assert_eq!(c.out, Some(PathBuf::from("/project/reports")));
+        assert_eq!(c.rules.select, Some(vec!["en1990".to_string()]));
+        assert_eq!(c.rules.extend_select, ["SETRA-FREQ"]);
+        assert_eq!(c.rules.ignore, ["EN1990-A2-FREQ"]);
+        assert_eq!(
+            c.rules.options,
+            [("setra".to_string(), vec![("class".into(), "II".into())])]
+        );
+    }
+
+    #[test]
+    fn an_empty_file_changes_nothing() {
+        assert_eq!(parse_ok(""), Config::default());
+    }
+
+    #[test]
+    fn every_mistake_is_reported_at_its_place() {
+        let text = "[report]\nformat = [\"json\"]\n[rules]\nselect = [\"setar\"]\n[rules.setra]\nclass = \"V\"\n[lint]\n";
+        let errors = parse(text, Path::new("/p")).unwrap_err();
+        let found: Vec<(&str, usize)> = errors
+            .iter()
+            .map(|e| (e.message.as_str(), e.span.range().start))
+            .collect();
+        assert_eq!(
+            found,
+            [
+                ("unknown key `format`", text.find("format").unwrap()),
+                (
+                    "unknown rule selector `setar`",
+                    text.find("\"setar\"").unwrap()
+                ),
+                ("`V` is not a setra class", text.find("\"V\"").unwrap()),
+                ("unknown key `lint`", text.find("lint").unwrap()),
+            ]
+        );
+        assert_eq!(
+            errors[0].help.split('?').next(),
+            Some("did you mean `formats`")
+        );
+        assert!(errors[1].help.contains("`setra`"));
+        let codes: Vec<&str> = errors.iter().map(|e| e.code.id()).collect();
+        assert_eq!(codes, ["E170", "E125", "E126", "E170"]);
+    }
+
+    #[test]
+    fn wrong_types_and_toml_syntax_errors_have_locations() {
+        assert_eq!(
+            messages("[report]\nformats = \"json\"\n"),
+            ["`formats` must be a list of strings, found string"]
+        );
+        assert_eq!(
+            messages("rules = 3\n"),
+            ["`rules` must be a table, found integer"]
+        );
+        let syntax = parse("[report\n", Path::new("/p")).unwrap_err();
+        assert_eq!(syntax.len(), 1);
+        assert_eq!(syntax[0].code, Code::Syntax);
+        assert_eq!(
+            messages("[rules.en1990]\nx = \"1\"\n"),
+            ["`en1990` has no option `x`"]
+        );
+        assert_eq!(
+            messages("[report]\nformats = [\"json\", \"json\"]\n"),
+            ["`json` is listed twice"]
+        );
+    }
+
+    #[test]
+    fn the_nearest_file_up_the_tree_is_found() {
+        let dir = tempfile::tempdir().unwrap();
+        let deep = dir.path().join("a/b");
+        std::fs::create_dir_all(&deep).unwrap();
+        assert_eq!(find(&deep), None);
+        std::fs::write(dir.path().join("a/fbs.toml"), "").unwrap();
+        assert_eq!(find(&deep), Some(dir.path().join("a/fbs.toml")));
+        std::fs::write(deep.join("fbs.toml"), "").unwrap();
+        assert_eq!(find(&deep), Some(deep.join("fbs.toml")));
+    }
+}
