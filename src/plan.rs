@@ -15,6 +15,8 @@ use crate::solve::walk::WalkPath;
 pub enum Job {
     /// One walker crossing on one path line.
     Walker(WalkerJob),
+    /// One realisation of a crowd at one density.
+    Crowd(CrowdJob),
 }
 
 /// One walker crossing: a `pedestrian` case, or one offset of its sweep.
@@ -27,13 +29,32 @@ pub struct WalkerJob {
     pub offset: Option<f64>,
 }
 
-/// The jobs of a scenario in case order: one per `pedestrian` case, one per offset of a sweep.
-/// Crowd cases are planned by the crowd simulator.
+/// One realisation of a `crowd` case: its random stream is keyed by (the case's seed, `case`,
+/// `density`, `run`) (see [`crate::solve::crowd::JobId::rng`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct CrowdJob {
+    /// Index into `Scenario::cases` (a [`LoadCase::Crowd`]).
+    pub case: usize,
+    /// Index into the case's densities.
+    pub density: usize,
+    /// Realisation number, from 0.
+    pub run: u32,
+}
+
+/// The jobs of a scenario in case order: one per `pedestrian` case, one per offset of a sweep,
+/// and for a crowd one per density and run (all runs of a density together).
 pub fn plan(scenario: &Checked<Scenario>) -> Vec<Job> {
     let mut jobs = Vec::new();
     for (case, load) in scenario.cases.iter().enumerate() {
-        let LoadCase::Pedestrian(walker) = load else {
-            continue;
+        let walker = match load {
+            LoadCase::Pedestrian(walker) => walker,
+            LoadCase::Crowd(crowd) => {
+                jobs.extend(
+                    crate::solve::crowd::study::jobs(case, crowd.densities.len(), crowd.runs)
+                        .map(Job::Crowd),
+                );
+                continue;
+            }
         };
         let walker_job = |path, offset| Job::Walker(WalkerJob { case, path, offset });
         match &walker.path {

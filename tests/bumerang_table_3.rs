@@ -8,7 +8,12 @@ fn bumerang_walkers_match_table_3_within_one_percent() {
     let loaded = fbs::load(std::path::Path::new("scenarios/bumerang-synthetic.fbs"))
         .unwrap_or_else(|f| panic!("{}", f.render(fbs::diag::Style::Plain)));
     let scenario = &loaded.scenario;
-    let results = fbs::solve::run(scenario, &fbs::plan::plan(scenario)).expect("solves");
+    // The walkers only: the crowd study is the crowd tests' business.
+    let jobs: Vec<_> = fbs::plan::plan(scenario)
+        .into_iter()
+        .filter(|j| matches!(j, fbs::plan::Job::Walker(_)))
+        .collect();
+    let results = fbs::solve::run(scenario, &jobs).expect("solves");
     // (case, coupled peak at C, bending-only peak at G), m/s², Table 3.
     let table_3 = [
         ("subject_50", 0.0406, 0.0183),

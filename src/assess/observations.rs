@@ -6,7 +6,7 @@
 
 use crate::model::{Method, Metric, Scenario, Stat};
 use crate::solve::JobResult;
-use crate::solve::frameworks::MethodResult;
+use crate::solve::frameworks::Exclusion;
 use crate::solve::metrics::Metrics;
 
 /// Which realisation of a load case a row belongs to.
@@ -19,24 +19,7 @@ pub enum Variant {
 }
 
 /// Statistics of one metric over the Monte Carlo realisations of one crowd density.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Stats {
-    pub mean: f64,
-    pub sd: f64,
-    pub p95: f64,
-    pub max: f64,
-}
-
-impl Stats {
-    pub fn get(&self, stat: Stat) -> f64 {
-        match stat {
-            Stat::Mean => self.mean,
-            Stat::Sd => self.sd,
-            Stat::P95 => self.p95,
-            Stat::Max => self.max,
-        }
-    }
-}
+pub use crate::solve::crowd::stats::Stats;
 
 /// A computed value: one number for a walker, statistics for a crowd, or nothing where the
 /// method is undefined (the factor method where φ_w = 0 at the response section).
@@ -82,22 +65,27 @@ pub fn collect(scenario: &Scenario, results: &[JobResult]) -> Vec<Observation> {
             JobResult::Walker(w) => {
                 let variant = Variant::Walker { offset: w.offset };
                 for r in &w.analysed.results {
-                    let undefined = || Value::Undefined {
-                        reason: excluded_reason(scenario, r),
-                    };
                     for (point, p) in r.points.iter().enumerate() {
-                        for metric in METRICS {
-                            let value = p
-                                .metrics
-                                .map_or_else(undefined, |m| Value::Walker(metric_of(&m, metric)));
-                            rows.push(Observation {
-                                case: w.case,
-                                variant,
-                                method: r.method,
-                                response: r.response,
-                                point,
-                                metric,
-                                value,
+                        let at = (w.case, variant, r.method, r.response, point);
+                        push(&mut rows, at, |metric| match &p.metrics {
+                            Some(m) => Value::Walker(metric_of(m, metric)),
+                            None => undefined(scenario, &r.excluded),
+                        });
+                    }
+                }
+            }
+            JobResult::Crowd(c) => {
+                for (index, d) in c.densities.iter().enumerate() {
+                    let variant = Variant::Crowd {
+                        index,
+                        density: d.density,
+                    };
+                    for r in &d.results {
+                        for (point, p) in r.points.iter().enumerate() {
+                            let at = (c.case, variant, r.method, r.response, point);
+                            push(&mut rows, at, |metric| match &p.metrics {
+                                Some(m) => Value::Crowd(metric_of(m, metric)),
+                                None => undefined(scenario, &r.excluded),
                             });
                         }
                     }
@@ -106,6 +94,25 @@ pub fn collect(scenario: &Scenario, results: &[JobResult]) -> Vec<Observation> {
         }
     }
     rows
+}
+
+/// One row per metric at (case, variant, method, response, point).
+fn push(
+    rows: &mut Vec<Observation>,
+    (case, variant, method, response, point): (usize, Variant, Method, usize, usize),
+    value: impl Fn(Metric) -> Value,
+) {
+    for metric in METRICS {
+        rows.push(Observation {
+            case,
+            variant,
+            method,
+            response,
+            point,
+            metric,
+            value: value(metric),
+        });
+    }
 }
 
 /// Every metric, in report order.
@@ -126,12 +133,13 @@ pub fn metric_of<T: Copy>(m: &Metrics<T>, metric: Metric) -> T {
     }
 }
 
-/// Why a method has no value at a section: its left-out modes and their reasons.
-fn excluded_reason(scenario: &Scenario, r: &MethodResult) -> String {
-    let reasons: Vec<String> = r
-        .excluded
+/// No value at a section: why, from the method's left-out modes and their reasons.
+fn undefined(scenario: &Scenario, excluded: &[Exclusion]) -> Value {
+    let reasons: Vec<String> = excluded
         .iter()
         .map(|x| format!("{}: {}", scenario.modes[x.mode].name, x.reason.message()))
         .collect();
-    reasons.join("; ")
+    Value::Undefined {
+        reason: reasons.join("; "),
+    }
 }

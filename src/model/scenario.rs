@@ -23,6 +23,21 @@ impl<T> Checked<T> {
     }
 }
 
+impl Checked<Scenario> {
+    /// The same scenario with every crowd case cut to at most `runs` (≥ 1) realisations per
+    /// density: a quick preview of a long Monte Carlo study. It stays valid, since the only rule
+    /// on `runs` is that it is at least 1.
+    pub fn with_crowd_runs(mut self, runs: u32) -> Self {
+        assert!(runs >= 1, "a crowd needs at least one run");
+        for case in &mut self.0.cases {
+            if let LoadCase::Crowd(crowd) = case {
+                crowd.runs = crowd.runs.min(runs);
+            }
+        }
+        self
+    }
+}
+
 impl<T> Deref for Checked<T> {
     type Target = T;
     fn deref(&self) -> &T {

@@ -4,11 +4,13 @@
 use super::contents::*;
 use super::ordered::round;
 use crate::assess::Assessment;
+use crate::assess::observations::Stats;
 use crate::assess::observations::metric_of;
 use crate::assess::rules::registry;
-use crate::model::{Metric, Op, Scenario, Stat};
+use crate::model::{Method, Metric, Op, Scenario, Stat};
 use crate::solve::JobResult;
-use crate::solve::frameworks::{Analysed, Factor, MethodResult, SectionFactors};
+use crate::solve::crowd::study::CrowdMethodResult;
+use crate::solve::frameworks::{Analysed, Exclusion, Factor, MethodResult, SectionFactors};
 use crate::solve::metrics::Metrics;
 
 /// The report of one scenario, named `name` (its file stem).
@@ -115,7 +117,42 @@ fn case(scenario: &Scenario, result: &JobResult) -> CaseReport {
             histories: histories(scenario, &w.analysed),
             profiles: profiles(scenario, &w.analysed),
         }),
+        JobResult::Crowd(c) => CaseReport::Crowd(CrowdReport {
+            case: c.name.clone(),
+            runs: c.runs,
+            factors: c
+                .factors
+                .iter()
+                .flat_map(|f| factors(scenario, f))
+                .collect(),
+            densities: c
+                .densities
+                .iter()
+                .map(|d| DensityReport {
+                    density_ped_m2: round(d.density),
+                    n_pedestrians: d.n_pedestrians,
+                    mean_speed_m_s: round(d.mean_speed),
+                    weidmann_speed_m_s: round(d.weidmann_speed),
+                    mean_pacing_hz: round(d.mean_pacing),
+                    results: d
+                        .results
+                        .iter()
+                        .map(|r| crowd_method(scenario, r))
+                        .collect(),
+                })
+                .collect(),
+        }),
     }
+}
+
+/// A crowd method's points: the statistics of each metric, rounded.
+fn crowd_method(scenario: &Scenario, r: &CrowdMethodResult) -> MethodReport<Stats> {
+    let points = r.points.iter().map(|p| {
+        let m = p.metrics.map(|m| m.map(|s| s.map(round)));
+        let vs = p.vs_coupled.and_then(|d| d.peak_accel);
+        (p.name.as_str(), p.e, m, vs)
+    });
+    method_report(scenario, r.method, r.section, &r.excluded, points)
 }
 
 /// One [`FactorReport`] per mode at a response section.
@@ -149,28 +186,39 @@ fn method<V: Copy>(
     r: &MethodResult,
     values: impl Fn(Option<Metrics>) -> Option<Metrics<V>>,
 ) -> MethodReport<V> {
+    let points = r.points.iter().map(|p| {
+        let vs = p.vs_coupled.and_then(|d| d.peak_accel);
+        (p.name.as_str(), p.e, values(p.metrics), vs)
+    });
+    method_report(scenario, r.method, r.section, &r.excluded, points)
+}
+
+/// One method's report at a section from its points (name, e, metrics, factors vs coupled).
+fn method_report<'a, V: Copy>(
+    scenario: &Scenario,
+    method: Method,
+    section: usize,
+    excluded: &[Exclusion],
+    points: impl Iterator<Item = (&'a str, f64, Option<Metrics<V>>, Option<f64>)>,
+) -> MethodReport<V> {
     MethodReport {
-        method: r.method.keyword(),
-        section: scenario.deck.sections[r.section].name.clone(),
-        points: r
-            .points
-            .iter()
-            .map(|p| {
-                let m = values(p.metrics);
+        method: method.keyword(),
+        section: scenario.deck.sections[section].name.clone(),
+        points: points
+            .map(|(name, e, m, vs)| {
                 let pick = |metric| m.as_ref().map(|m| metric_of(m, metric));
                 let point = PointReport {
-                    e_m: round(p.e),
+                    e_m: round(e),
                     peak_accel: pick(Metric::PeakAccel),
                     rms_accel: pick(Metric::RmsAccel),
                     peak_velocity: pick(Metric::PeakVelocity),
                     peak_displacement: pick(Metric::PeakDisplacement),
-                    peak_accel_vs_coupled: p.vs_coupled.and_then(|d| d.peak_accel).map(round),
+                    peak_accel_vs_coupled: vs.map(round),
                 };
-                (p.name.clone(), point)
+                (name.to_owned(), point)
             })
             .collect(),
-        excluded_modes: r
-            .excluded
+        excluded_modes: excluded
             .iter()
             .map(|x| ExcludedMode {
                 mode: scenario.modes[x.mode].name.clone(),

@@ -247,10 +247,37 @@ impl Analysed {
     }
 }
 
-/// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep).
-/// `arm(section)` is the moment arm d of Eq. (18) at a response section (a walker's path
-/// position there; for crowds the centreline's offset from G).
+/// The state of the structure at the first node of the record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// At rest and undeformed: a walker steps onto a bridge at rest.
+    Rest,
+    /// At rest in its static equilibrium under the load on it at the first node: a crowd
+    /// already walking on the bridge when the analysed window opens. Integrating from rest
+    /// under f(t) − f(0) gives exactly the same velocities and accelerations (q is then counted
+    /// from that equilibrium, so displacements are the dynamic part). Switching the crowd's
+    /// weight on at once would instead add a free vibration of amplitude f(0)/ω², comparable to
+    /// the crowd's own response and decaying over 1/(ξω) ≈ 10 s at 0.5 % and 3.4 Hz.
+    Equilibrium,
+}
+
+/// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep),
+/// from rest. `arm(section)` is the moment arm d of Eq. (18) at a response section (a
+/// walker's path position there; for crowds the centreline's offset from G).
 pub fn analyse(
+    deck: &Deck,
+    modes: &[Mode],
+    analysis: &Analysis,
+    footfalls: &[Footfall],
+    grid: TimeGrid,
+    arm: impl Fn(usize) -> f64,
+) -> Result<Analysed, SolveError> {
+    analyse_from(Start::Rest, deck, modes, analysis, footfalls, grid, arm)
+}
+
+/// [`analyse`] with the structure starting as `start` says.
+pub fn analyse_from(
+    start: Start,
     deck: &Deck,
     modes: &[Mode],
     analysis: &Analysis,
@@ -263,7 +290,18 @@ pub fn analyse(
         bending: runs(Method::Bending) || runs(Method::Factors),
         coupled: runs(Method::Coupled),
     };
-    let forces = modal_forces(deck, modes, footfalls, &grid, which);
+    let mut forces = modal_forces(deck, modes, footfalls, &grid, which);
+    if start == Start::Equilibrium {
+        for force in forces
+            .bending
+            .iter_mut()
+            .chain(&mut forces.coupled)
+            .flatten()
+        {
+            let initial = force[0];
+            force.iter_mut().for_each(|f| *f -= initial);
+        }
+    }
     let (bending, coupled) = integrate_modes(modes, &grid, forces)?;
 
     let mut metrics = ModalMetrics::new(modes.len());

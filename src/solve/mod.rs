@@ -18,12 +18,15 @@ mod testing;
 #[cfg(test)]
 mod tests;
 
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 use serde::Serialize;
 use thiserror::Error;
 
 use crate::model::{Checked, LoadCase, Scenario};
 use crate::plan::{Job, WalkerJob};
+use crowd::study::{CrowdResult, CrowdRun};
 use frameworks::Analysed;
 use grid::TimeGrid;
 use load::footfall::Dlf;
@@ -42,15 +45,43 @@ pub enum SolveError {
         #[source]
         source: Box<SolveError>,
     },
+    /// A crowd realisation failed (a diverging simulation names its job).
+    #[error(transparent)]
+    Crowd(#[from] crowd::JobError),
+    /// The run was cancelled (Ctrl-C) before every job was done.
+    #[error("cancelled")]
+    Cancelled,
 }
 
-/// What one job produced, in the order of the jobs.
+/// What a run produced, in job order: one per walker job, one per crowd case (its
+/// realisations merged).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum JobResult {
     /// A `pedestrian` load case (`kind: "pedestrian"`).
     #[serde(rename = "pedestrian")]
     Walker(WalkerResult),
+    /// A `crowd` load case (`kind: "crowd"`): statistics per density.
+    #[serde(rename = "crowd")]
+    Crowd(CrowdResult),
+}
+
+/// What one job produced: a walker's result, or one realisation of a crowd.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum JobOutput {
+    #[serde(rename = "pedestrian")]
+    Walker(WalkerResult),
+    #[serde(rename = "crowd_run")]
+    CrowdRun(CrowdRun),
+}
+
+/// What a long run reports and obeys: `progress(done, total)` after each finished job (from
+/// any thread), and `cancel`, checked before each job starts.
+#[derive(Clone, Copy, Default)]
+pub struct Control<'a> {
+    pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// One walker's crossing and its response.
@@ -85,16 +116,78 @@ pub struct WalkerResult {
 /// byte-identical whatever the number of threads: each job is pure and sequential inside.
 /// The first failing job, in job order, gives the error.
 pub fn run(scenario: &Checked<Scenario>, jobs: &[Job]) -> Result<Vec<JobResult>, SolveError> {
-    let results: Vec<Result<JobResult, SolveError>> =
-        jobs.par_iter().map(|job| run_job(scenario, job)).collect();
-    results.into_iter().collect()
+    run_with(scenario, jobs, Control::default())
+}
+
+/// [`run`] with progress reports and cancellation. A cancelled run returns
+/// [`SolveError::Cancelled`] and no result at all.
+pub fn run_with(
+    scenario: &Checked<Scenario>,
+    jobs: &[Job],
+    control: Control,
+) -> Result<Vec<JobResult>, SolveError> {
+    let done = AtomicUsize::new(0);
+    let cancelled = || control.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let outputs: Vec<Result<JobOutput, SolveError>> = jobs
+        .par_iter()
+        .map(|job| {
+            if cancelled() {
+                return Err(SolveError::Cancelled);
+            }
+            let out = run_job(scenario, job);
+            if let Some(progress) = control.progress {
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
+            }
+            out
+        })
+        .collect();
+    if cancelled() {
+        return Err(SolveError::Cancelled);
+    }
+    Ok(merge(
+        scenario,
+        outputs.into_iter().collect::<Result<_, _>>()?,
+    ))
 }
 
 /// Executes one job.
-pub fn run_job(scenario: &Checked<Scenario>, job: &Job) -> Result<JobResult, SolveError> {
+pub fn run_job(scenario: &Checked<Scenario>, job: &Job) -> Result<JobOutput, SolveError> {
     match job {
-        Job::Walker(job) => run_walker(scenario, job).map(JobResult::Walker),
+        Job::Walker(job) => run_walker(scenario, job).map(JobOutput::Walker),
+        Job::Crowd(job) => {
+            crowd::study::run(scenario, job, &crowd::SfmParams::default()).map(JobOutput::CrowdRun)
+        }
     }
+}
+
+/// Merges job outputs, in job order (possibly gathered from several machines), into results:
+/// walkers as they are, and the realisations of each crowd case, which are consecutive, into
+/// its statistics.
+pub fn merge(scenario: &Scenario, outputs: Vec<JobOutput>) -> Vec<JobResult> {
+    let mut results = Vec::new();
+    let mut runs: Vec<CrowdRun> = Vec::new();
+    let flush = |runs: &mut Vec<CrowdRun>, results: &mut Vec<JobResult>| {
+        if !runs.is_empty() {
+            results.push(JobResult::Crowd(crowd::study::merge(scenario, runs)));
+            runs.clear();
+        }
+    };
+    for output in outputs {
+        match output {
+            JobOutput::Walker(w) => {
+                flush(&mut runs, &mut results);
+                results.push(JobResult::Walker(w));
+            }
+            JobOutput::CrowdRun(r) => {
+                if runs.last().is_some_and(|last| last.case != r.case) {
+                    flush(&mut runs, &mut results);
+                }
+                runs.push(r);
+            }
+        }
+    }
+    flush(&mut runs, &mut results);
+    results
 }
 
 fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, SolveError> {

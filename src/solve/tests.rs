@@ -12,7 +12,10 @@ fn walker_results(s: &Checked<Scenario>) -> Vec<WalkerResult> {
     run(s, &plan(s))
         .expect("solves")
         .into_iter()
-        .map(|JobResult::Walker(w)| w)
+        .filter_map(|r| match r {
+            JobResult::Walker(w) => Some(w),
+            JobResult::Crowd(_) => None,
+        })
         .collect()
 }
 

@@ -22,6 +22,7 @@ pub mod params;
 pub mod seed;
 pub mod sfm;
 pub mod stats;
+pub mod study;
 
 pub use agents::{Agents, GRAVITY, Population};
 pub use footsteps::{Gait, Snapshot, Step};

@@ -13,6 +13,27 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// The statistic a check names.
+    pub fn get(&self, stat: crate::model::Stat) -> f64 {
+        use crate::model::Stat;
+        match stat {
+            Stat::Mean => self.mean,
+            Stat::Sd => self.sd,
+            Stat::P95 => self.p95,
+            Stat::Max => self.max,
+        }
+    }
+
+    /// Every statistic through `f` (e.g. rounding for a report).
+    pub fn map(self, f: impl Fn(f64) -> f64) -> Stats {
+        Stats {
+            mean: f(self.mean),
+            sd: f(self.sd),
+            p95: f(self.p95),
+            max: f(self.max),
+        }
+    }
+
     /// The statistics of `values` (at least one, all finite).
     pub fn of(values: &[f64]) -> Stats {
         assert!(!values.is_empty(), "statistics of no value");

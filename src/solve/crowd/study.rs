@@ -1,0 +1,515 @@
+//! Crowd load cases through the solver (Section 4.2 of the reference paper): each realisation
+//! is one job, and the jobs of a case are merged into its Monte Carlo statistics per density,
+//! per method, per point, per metric.
+//!
+//! A realisation's footfalls go through the same modal forces (Eq. 7, 15), exact oscillators
+//! and frameworks as a walker's, on a uniform grid of the analysis time step (a crowd has too
+//! many force corners for the walker's corner grid). The record is the analysed window. The
+//! structure starts it at rest in its static equilibrium under the crowd on it then
+//! ([`Start::Equilibrium`]), because the crowd was walking on it before. The factor method
+//! takes as d, at each response section, the offset of the deck centreline from G there: the
+//! paper's equivalent moment arm of a crowd spread evenly across the deck (Section 5).
+
+use serde::Serialize;
+
+use super::calibration::weidmann;
+use super::stats::Stats;
+use super::{JobError, JobId, Population, SfmParams, Walls, Window, realise};
+use crate::model::{LoadCase, Method, Scenario};
+use crate::plan::CrowdJob;
+use crate::solve::SolveError;
+use crate::solve::frameworks::{self, Exclusion, SectionFactors, Start};
+use crate::solve::grid::TimeGrid;
+use crate::solve::metrics::Metrics;
+
+/// One realisation's averages and peak metrics: the result of one [`CrowdJob`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrowdRun {
+    /// Index into `Scenario::cases`.
+    pub case: usize,
+    /// Index into the case's densities.
+    pub density: usize,
+    pub run: u32,
+    pub n_pedestrians: usize,
+    /// Steady mean walking speed of the realisation, m/s ([`super::Realisation::mean_speed`]).
+    pub mean_speed: f64,
+    /// Mean pacing frequency of its heel strikes in the window, Hz.
+    pub mean_pacing: f64,
+    /// Footfalls whose contact overlaps the window.
+    pub footfalls: usize,
+    /// The factors at each response section, with the centreline's arm (as [`frameworks`]).
+    pub factors: Vec<SectionFactors>,
+    /// One per method and response section, in the frameworks' order.
+    pub results: Vec<RunResult>,
+}
+
+/// One method's peak metrics at the points of one response section in one realisation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    #[serde(serialize_with = "method_keyword")]
+    pub method: Method,
+    /// Index into `Analysis::responses`.
+    pub response: usize,
+    /// Index into `Deck::sections`.
+    pub section: usize,
+    pub excluded: Vec<Exclusion>,
+    /// Per point of the response, in its order; `None` where the method has no estimate.
+    pub points: Vec<Option<Metrics>>,
+}
+
+fn method_keyword<S: serde::Serializer>(method: &Method, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(method.keyword())
+}
+
+/// A crowd case's Monte Carlo statistics (the data behind the paper's Figure 11 and
+/// Tables 4–6; issue 5, item 6).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrowdResult {
+    /// Index into `Scenario::cases`.
+    pub case: usize,
+    /// The load case's name.
+    pub name: String,
+    /// Realisations per density.
+    pub runs: u32,
+    /// The factors at each response section, d = the centreline's offset from G there.
+    pub factors: Vec<SectionFactors>,
+    /// One per density, in the case's order.
+    pub densities: Vec<DensityResult>,
+}
+
+/// The statistics of one density over its realisations.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DensityResult {
+    #[serde(rename = "density_ped_m2")]
+    pub density: f64,
+    /// N = round(ρ × deck area).
+    pub n_pedestrians: usize,
+    /// Mean over the runs of their steady mean walking speeds, m/s.
+    #[serde(rename = "mean_speed_m_s")]
+    pub mean_speed: f64,
+    /// Weidmann's v(ρ), m/s, for comparison.
+    #[serde(rename = "weidmann_speed_m_s")]
+    pub weidmann_speed: f64,
+    /// Mean over the runs of their mean pacing frequencies, Hz.
+    #[serde(rename = "mean_pacing_hz")]
+    pub mean_pacing: f64,
+    /// Per method and response section, in the frameworks' order.
+    pub results: Vec<CrowdMethodResult>,
+}
+
+/// One method's statistics at the points of one response section.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrowdMethodResult {
+    #[serde(serialize_with = "method_keyword")]
+    pub method: Method,
+    /// Index into `Analysis::responses`.
+    pub response: usize,
+    /// Index into `Deck::sections`.
+    pub section: usize,
+    pub excluded: Vec<Exclusion>,
+    pub points: Vec<CrowdPointResult>,
+}
+
+/// The statistics of each metric at one point: over the runs, of each run's peak.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CrowdPointResult {
+    /// The point's name.
+    pub name: String,
+    /// Eccentricity e from G, m.
+    pub e: f64,
+    /// `None` where the method has no estimate (every mode's factors undefined).
+    pub metrics: Option<Metrics<Stats>>,
+    /// Factor method only, when the coupled one ran too: (mean factors − mean coupled) /
+    /// mean coupled per metric, as the paper's Tables 4–6 (`None` where coupled is 0).
+    pub vs_coupled: Option<Metrics<Option<f64>>>,
+}
+
+/// The jobs of a crowd case, density by density, run by run.
+pub fn jobs(case: usize, densities: usize, runs: u32) -> impl Iterator<Item = CrowdJob> {
+    (0..densities)
+        .flat_map(move |density| (0..runs).map(move |run| CrowdJob { case, density, run }))
+}
+
+/// Simulates one realisation of a crowd case and its structural response.
+pub fn run(
+    scenario: &Scenario,
+    job: &CrowdJob,
+    params: &SfmParams,
+) -> Result<CrowdRun, SolveError> {
+    let LoadCase::Crowd(crowd) = &scenario.cases[job.case] else {
+        unreachable!("the planner makes crowd jobs of crowd cases only")
+    };
+    let in_case = |source: SolveError| SolveError::Case {
+        case: crowd.name.clone(),
+        source: Box::new(source),
+    };
+    let id = JobId {
+        case: job.case as u32,
+        density: job.density as u32,
+        run: job.run,
+    };
+    let deck = &scenario.deck;
+    let realisation = realise(
+        &Walls::from_deck(deck),
+        &Population::from(crowd),
+        crowd.densities[job.density],
+        Window {
+            warmup: crowd.warmup,
+            duration: crowd.duration,
+        },
+        params,
+        &mut id.rng(crowd.seed),
+        true,
+    )
+    .map_err(|error| in_case(SolveError::Crowd(JobError { job: id, error })))?;
+    let step = frameworks::max_step(&scenario.analysis, &scenario.modes);
+    let grid = TimeGrid::uniform(0.0, crowd.duration, step);
+    let centreline = |z: usize| 0.5 * (deck.sections[z].a + deck.sections[z].c);
+    let analysed = frameworks::analyse_from(
+        Start::Equilibrium,
+        deck,
+        &scenario.modes,
+        &scenario.analysis,
+        &realisation.footfalls,
+        grid,
+        centreline,
+    )
+    .map_err(in_case)?;
+    Ok(CrowdRun {
+        case: job.case,
+        density: job.density,
+        run: job.run,
+        n_pedestrians: realisation.n_pedestrians,
+        mean_speed: realisation.mean_speed,
+        mean_pacing: realisation.mean_pacing,
+        footfalls: realisation.footfalls.len(),
+        factors: analysed.factors,
+        results: analysed
+            .results
+            .into_iter()
+            .map(|r| RunResult {
+                method: r.method,
+                response: r.response,
+                section: r.section,
+                excluded: r.excluded,
+                points: r.points.into_iter().map(|p| p.metrics).collect(),
+            })
+            .collect(),
+    })
+}
+
+/// Merges the realisations of one crowd case, all of them, in job order ([`jobs`]).
+pub fn merge(scenario: &Scenario, runs: &[CrowdRun]) -> CrowdResult {
+    let first = &runs[0];
+    let LoadCase::Crowd(crowd) = &scenario.cases[first.case] else {
+        unreachable!("crowd runs belong to crowd cases")
+    };
+    let per_density = crowd.runs as usize;
+    assert_eq!(
+        runs.len(),
+        crowd.densities.len() * per_density,
+        "every run of the case"
+    );
+    let densities = runs
+        .chunks(per_density)
+        .zip(&crowd.densities)
+        .map(|(runs, &density)| density_result(scenario, runs, density))
+        .collect();
+    CrowdResult {
+        case: first.case,
+        name: crowd.name.clone(),
+        runs: crowd.runs,
+        factors: first.factors.clone(),
+        densities,
+    }
+}
+
+fn density_result(scenario: &Scenario, runs: &[CrowdRun], density: f64) -> DensityResult {
+    let mean = |f: fn(&CrowdRun) -> f64| runs.iter().map(f).sum::<f64>() / runs.len() as f64;
+    let mut results: Vec<CrowdMethodResult> = runs[0]
+        .results
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let points = &scenario.analysis.responses[r.response].points;
+            CrowdMethodResult {
+                method: r.method,
+                response: r.response,
+                section: r.section,
+                excluded: r.excluded.clone(),
+                points: points
+                    .iter()
+                    .enumerate()
+                    .map(|(p, point)| CrowdPointResult {
+                        name: point.name.clone(),
+                        e: point.e,
+                        metrics: point_stats(runs.iter().map(|run| run.results[k].points[p])),
+                        vs_coupled: None,
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    compare_factors_with_coupled(&mut results);
+    DensityResult {
+        density,
+        n_pedestrians: runs[0].n_pedestrians,
+        mean_speed: mean(|r| r.mean_speed),
+        weidmann_speed: weidmann(density),
+        mean_pacing: mean(|r| r.mean_pacing),
+        results,
+    }
+}
+
+/// The statistics of each metric over the runs; `None` if a run has no estimate (then none
+/// has: whether a method is defined does not depend on the crowd).
+fn point_stats(values: impl Iterator<Item = Option<Metrics>>) -> Option<Metrics<Stats>> {
+    let values: Vec<Metrics> = values.collect::<Option<_>>()?;
+    let of = |f: fn(&Metrics) -> f64| Stats::of(&values.iter().map(f).collect::<Vec<_>>());
+    Some(Metrics {
+        peak_accel: of(|m| m.peak_accel),
+        rms_accel: of(|m| m.rms_accel),
+        peak_velocity: of(|m| m.peak_velocity),
+        peak_displacement: of(|m| m.peak_displacement),
+    })
+}
+
+/// Tables 4–6: the factor method's mean estimates against the coupled means, per section.
+fn compare_factors_with_coupled(results: &mut [CrowdMethodResult]) {
+    let means: Vec<(usize, Vec<Option<Metrics>>)> = results
+        .iter()
+        .filter(|r| r.method == Method::Coupled)
+        .map(|r| {
+            let m = r
+                .points
+                .iter()
+                .map(|p| p.metrics.map(|m| m.map(|s| s.mean)))
+                .collect();
+            (r.response, m)
+        })
+        .collect();
+    for result in results.iter_mut().filter(|r| r.method == Method::Factors) {
+        let Some((_, coupled)) = means.iter().find(|(z, _)| *z == result.response) else {
+            continue;
+        };
+        for (point, reference) in result.points.iter_mut().zip(coupled) {
+            let estimate = point.metrics.map(|m| m.map(|s| s.mean));
+            point.vs_coupled = estimate.zip(*reference).map(|(e, r)| e.relative_to(r));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+    use super::*;
+    use crate::model::{Checked, Crowd, Direction, LogNormal, Normal};
+    use crate::plan::{Job, plan};
+    use crate::solve::testing::{analysis, scenario, sine_mode, uniform_deck};
+    use crate::solve::{Control, JobResult, SolveError, run, run_with};
+
+    /// A 30 m span, 3 m wide with G 0.2 m off the centreline, one mode with torsion, and a
+    /// short crowd case at two densities.
+    fn crowd_scenario(runs: u32) -> Checked<Scenario> {
+        let deck = uniform_deck(30.0, 13, 600.0, 500.0, (-1.3, 1.7));
+        let mode = sine_mode(&deck, 2.0, 0.01, 0.1);
+        let an = analysis(6, &[("A", -1.3), ("G", 0.0), ("C", 1.7)], 0.005);
+        let mut s = scenario(deck, vec![mode], vec![], an).into_inner();
+        s.cases.push(LoadCase::Crowd(Crowd {
+            name: "flow".into(),
+            densities: vec![0.3, 1.0],
+            runs,
+            speed: Normal {
+                mean: 1.34,
+                sd: 0.26,
+            },
+            mass: LogNormal {
+                mean: 73.85,
+                sd: 15.68,
+            },
+            duration: 15.0,
+            warmup: 5.0,
+            seed: 7,
+            direction: Direction::Forward,
+        }));
+        Checked::new(s)
+    }
+
+    fn crowd_result(results: &[JobResult]) -> &CrowdResult {
+        match &results[0] {
+            JobResult::Crowd(c) => c,
+            JobResult::Walker(_) => panic!("a crowd result"),
+        }
+    }
+
+    #[test]
+    fn a_crowd_is_one_job_per_density_and_run_merged_into_statistics() {
+        let s = crowd_scenario(3);
+        let jobs = plan(&s);
+        assert_eq!(jobs.len(), 6);
+        assert!(matches!(
+            jobs[4],
+            Job::Crowd(CrowdJob {
+                density: 1,
+                run: 1,
+                ..
+            })
+        ));
+        let results = run(&s, &jobs).unwrap();
+        assert_eq!(results.len(), 1);
+        let c = crowd_result(&results);
+        assert_eq!((c.name.as_str(), c.runs, c.densities.len()), ("flow", 3, 2));
+        // The equivalent arm: the centreline is 0.2 m from G.
+        assert!((c.factors[0].arm - 0.2).abs() < 1e-12);
+        let dense = &c.densities[1];
+        assert_eq!(dense.n_pedestrians, 90);
+        assert!((dense.weidmann_speed - weidmann(1.0)).abs() < 1e-12);
+        assert!(dense.mean_speed < c.densities[0].mean_speed);
+        let coupled = dense
+            .results
+            .iter()
+            .find(|r| r.method == Method::Coupled)
+            .unwrap();
+        let peak = coupled.points[2].metrics.unwrap().peak_accel;
+        assert!(peak.mean > 0.0 && peak.sd >= 0.0 && peak.max >= peak.p95);
+        // Tables 4–6: the factor estimate against the coupled mean.
+        let factors = dense
+            .results
+            .iter()
+            .find(|r| r.method == Method::Factors)
+            .unwrap();
+        let f = factors.points[2].metrics.unwrap().peak_accel.mean;
+        let rel = factors.points[2].vs_coupled.unwrap().peak_accel.unwrap();
+        assert!((rel - (f - peak.mean) / peak.mean).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_statistics_are_those_of_the_runs() {
+        let s = crowd_scenario(3);
+        let jobs = plan(&s);
+        let runs: Vec<CrowdRun> = jobs
+            .iter()
+            .map(|j| match j {
+                Job::Crowd(j) => super::run(&s, j, &SfmParams::default()).unwrap(),
+                Job::Walker(_) => unreachable!(),
+            })
+            .collect();
+        let merged = merge(&s, &runs);
+        let g: Vec<f64> = runs[3..6]
+            .iter()
+            .map(|r| r.results[0].points[1].unwrap().peak_accel)
+            .collect();
+        let stats = merged.densities[1].results[0].points[1]
+            .metrics
+            .unwrap()
+            .peak_accel;
+        assert_eq!(stats, Stats::of(&g));
+        let speed = runs[3..6].iter().map(|r| r.mean_speed).sum::<f64>() / 3.0;
+        assert!((merged.densities[1].mean_speed - speed).abs() < 1e-15);
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_number_of_threads() {
+        let s = crowd_scenario(2);
+        let jobs = plan(&s);
+        let on = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run(&s, &jobs).unwrap())
+        };
+        assert_eq!(on(1), on(3));
+    }
+
+    #[test]
+    fn progress_counts_every_job_and_cancelling_returns_no_result() {
+        let s = crowd_scenario(2);
+        let jobs = plan(&s);
+        let seen = AtomicUsize::new(0);
+        let progress = |done: usize, total: usize| {
+            assert_eq!(total, 4);
+            seen.fetch_max(done, Ordering::Relaxed);
+        };
+        let control = Control {
+            progress: Some(&progress),
+            cancel: None,
+        };
+        run_with(&s, &jobs, control).unwrap();
+        assert_eq!(seen.load(Ordering::Relaxed), 4);
+        let cancel = AtomicBool::new(true);
+        let control = Control {
+            progress: None,
+            cancel: Some(&cancel),
+        };
+        assert_eq!(run_with(&s, &jobs, control), Err(SolveError::Cancelled));
+    }
+
+    #[test]
+    fn starting_in_equilibrium_removes_exactly_the_free_vibration_of_the_initial_load() {
+        // Linearity: from rest, f(t) = [f(t) − f(0)] + f(0); the step f(0) from rest adds
+        // q̈(t) = f(0) e^(−σt) (cos ω_d t − σ/ω_d sin ω_d t) to the equilibrium start.
+        let s = crowd_scenario(1);
+        let LoadCase::Crowd(crowd) = &s.cases[0] else {
+            unreachable!()
+        };
+        let r = realise(
+            &Walls::from_deck(&s.deck),
+            &Population::from(crowd),
+            1.0,
+            Window {
+                warmup: 5.0,
+                duration: 10.0,
+            },
+            &SfmParams::default(),
+            &mut JobId::default().rng(1),
+            true,
+        )
+        .unwrap();
+        assert!(
+            r.footfalls.iter().any(|f| f.time < 0.0),
+            "steps in contact at the start"
+        );
+        let history = |start| {
+            let grid = TimeGrid::uniform(0.0, 10.0, 0.005);
+            let a = frameworks::analyse_from(
+                start,
+                &s.deck,
+                &s.modes,
+                &s.analysis,
+                &r.footfalls,
+                grid,
+                |_| 0.2,
+            )
+            .unwrap();
+            (a.histories.times, a.histories.bending[0].clone().unwrap())
+        };
+        let (times, rest) = history(Start::Rest);
+        let (_, equilibrium) = history(Start::Equilibrium);
+        let mode = &s.modes[0];
+        let forces = crate::solve::modal::modal_forces(
+            &s.deck,
+            &s.modes,
+            &r.footfalls,
+            &TimeGrid::uniform(0.0, 10.0, 0.005),
+            crate::solve::modal::Frameworks {
+                bending: true,
+                coupled: false,
+            },
+        );
+        let f0 = forces.bending[0].as_ref().unwrap()[0];
+        assert!(f0 > 0.0);
+        let (omega, xi) = (mode.omega(), mode.damping);
+        let (sigma, wd) = (xi * omega, omega * (1.0 - xi * xi).sqrt());
+        for (k, &t) in times.iter().enumerate() {
+            let step = f0 * (-sigma * t).exp() * ((wd * t).cos() - sigma / wd * (wd * t).sin());
+            assert!(
+                (rest[k] - equilibrium[k] - step).abs() < 1e-9 * f0,
+                "t = {t}"
+            );
+        }
+        // In equilibrium the acceleration starts at zero.
+        assert_eq!(equilibrium[0], 0.0);
+    }
+}
