@@ -5,7 +5,7 @@ use crate::assess::rules::selection::{Layer, Selection};
 use crate::assess::{self, observations};
 use crate::model::{Checked, RuleSelection, Scenario};
 use crate::report::{self, Report};
-use crate::solve::{self, SolveError};
+use crate::solve::{self, Control, SolveError};
 use crate::{plan, solve::JobResult};
 
 /// The rule-selection layer a scenario's `rules` item gives (between `fbs.toml` and the
@@ -26,8 +26,19 @@ pub fn run(
     scenario: &Checked<Scenario>,
     layers: &[Layer],
 ) -> Result<Report, SolveError> {
+    run_with(name, scenario, layers, Control::default())
+}
+
+/// [`run`] with progress reports and cancellation ([`solve::run_with`]): a cancelled run
+/// returns [`SolveError::Cancelled`] and no report.
+pub fn run_with(
+    name: &str,
+    scenario: &Checked<Scenario>,
+    layers: &[Layer],
+    control: Control,
+) -> Result<Report, SolveError> {
     let jobs = plan::plan(scenario);
-    let results: Vec<JobResult> = solve::run(scenario, &jobs)?;
+    let results: Vec<JobResult> = solve::run_with(scenario, &jobs, control)?;
     let rows = observations::collect(scenario, &results);
     let selection = Selection::resolve(layers);
     let assessment = assess::assess(scenario, &rows, &selection);

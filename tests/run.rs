@@ -223,23 +223,66 @@ fn an_unknown_selector_on_the_command_line_exits_2_with_a_hint() {
 }
 
 #[test]
-fn reports_are_identical_on_one_and_two_threads() {
+fn reports_are_identical_on_one_two_and_three_threads() {
+    // Walkers, and a crowd whose realisations finish in a different order on every run.
     let run = |threads: &str| {
         let out = fbs(
             root(),
             &[
                 "run",
                 "scenarios/simply-supported.fbs",
+                "scenarios/two-modes.fbs",
+                "--runs",
+                "6",
                 "--format",
                 "json",
                 "--threads",
                 threads,
             ],
         );
-        assert_eq!(out.status.code(), Some(0));
+        assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
         out.stdout
     };
-    assert_eq!(run("1"), run("2"));
+    let one = run("1");
+    assert_eq!(one, run("2"));
+    assert_eq!(one, run("3"));
+}
+
+#[test]
+fn runs_cuts_every_crowd_to_a_quick_look_and_says_so() {
+    let out = fbs(root(), &["run", "scenarios/two-modes.fbs", "--runs", "3"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let report = text(&out.stdout);
+    assert!(report.contains("over 3 runs"), "{report}");
+    assert!(!report.contains("over 20 runs"));
+    let zero = fbs(root(), &["run", "scenarios/two-modes.fbs", "--runs", "0"]);
+    assert_eq!(zero.status.code(), Some(2));
+}
+
+/// Ctrl-C in the middle of the Bumerang-like study (2,100 crowd realisations): exit 130,
+/// and no report, not even a partial one.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_writes_no_report() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_fbs"))
+        .args(["run", "scenarios/bumerang-synthetic.fbs", "--out"])
+        .arg(out_dir.path())
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("interrupted; no report was written"));
+    assert!(files_in(out_dir.path()).is_empty());
 }
 
 #[test]

@@ -32,6 +32,8 @@ pub enum Exit {
     Invalid = 2,
     /// A bug in fbs.
     Internal = 3,
+    /// Ctrl-C: the run stopped and wrote nothing more (128 + SIGINT, as shells expect).
+    Interrupted = 130,
 }
 
 impl From<Exit> for ExitCode {

@@ -1,11 +1,13 @@
 //! `fbs run`: load every scenario first (nothing runs if one is invalid), then plan, solve,
 //! assess and report each; reports are printed, or written atomically into a folder.
 
-use std::io::Write;
-use std::num::NonZeroUsize;
+use std::io::{IsTerminal, Write};
+use std::num::{NonZeroU32, NonZeroUsize};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Exit, report, write_atomically};
 use crate::assess::outcome::Outcome;
@@ -14,6 +16,7 @@ use crate::assess::rules::selection::Layer;
 use crate::config::{self, Config};
 use crate::diag::suggest;
 use crate::report::{self as reports, Format, Report};
+use crate::solve::{Control, SolveError};
 use crate::{Loaded, pipeline};
 
 #[derive(Debug, Args)]
@@ -44,7 +47,14 @@ pub struct RunArgs {
     /// Worker threads [default: one per core]; reports are identical for any number
     #[arg(long, value_name = "N")]
     threads: Option<NonZeroUsize>,
+    /// At most N Monte Carlo runs per crowd density: a quick look before the full study
+    /// (the report says how many ran)
+    #[arg(long, value_name = "N")]
+    runs: Option<NonZeroU32>,
 }
+
+/// Set by Ctrl-C: the running scenario stops between jobs and nothing more is written.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// One scenario ready to run, with where its reports go.
 struct Planned {
@@ -69,10 +79,32 @@ pub fn run(args: &RunArgs) -> Exit {
     let Some(planned) = prepare(args, &cli_layer) else {
         return Exit::Invalid;
     };
+    // Without a handler (another one is installed), Ctrl-C still kills the process before
+    // any report is renamed into place: the files are written atomically.
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed));
     let mut exit = Exit::Ok;
     for p in &planned {
-        let report = match pipeline::run(&p.name, &p.loaded.scenario, &p.layers) {
+        let scenario = match args.runs {
+            Some(runs) => p.loaded.scenario.clone().with_crowd_runs(runs.get()),
+            None => p.loaded.scenario.clone(),
+        };
+        let bar = progress_bar(&p.name);
+        let tick = |done: usize, total: usize| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        };
+        let control = Control {
+            progress: Some(&tick),
+            cancel: Some(&INTERRUPTED),
+        };
+        let outcome = pipeline::run_with(&p.name, &scenario, &p.layers, control);
+        bar.finish_and_clear();
+        let report = match outcome {
             Ok(report) => report,
+            Err(SolveError::Cancelled) => {
+                eprintln!("fbs: interrupted; no report was written for `{}`", p.name);
+                return Exit::Interrupted;
+            }
             Err(e) => {
                 eprintln!(
                     "fbs: internal error in `{}`: {e}\nthis is a bug in fbs or a scenario far outside \
@@ -93,6 +125,20 @@ pub fn run(args: &RunArgs) -> Exit {
         }
     }
     exit
+}
+
+/// A progress bar over a scenario's jobs on stderr when it is a terminal; hidden otherwise,
+/// so that logs and pipes stay clean.
+fn progress_bar(name: &str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(0).with_message(name.to_owned());
+    let style = ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} jobs, {eta} left")
+        .expect("a valid template")
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar
 }
 
 /// The command line's rule layer; unknown selectors are reported.
