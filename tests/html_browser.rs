@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use fbs::report::{self, CaseReport, Format};
+use fbs::report::{self, Format};
 
 /// A decoded screenshot: width, height and RGB pixels.
 struct Shot {
@@ -184,15 +184,7 @@ fn the_example_report_renders_as_a_page_with_text_and_plots() {
 #[test]
 fn every_plot_draws_in_the_browser() {
     let Some(chromium) = browser() else { return };
-    // The example's plots, and a crowd study's until the example computes its own.
-    let mut report = page::report("bumerang-synthetic");
-    if !report
-        .cases
-        .iter()
-        .any(|c| matches!(c, CaseReport::Crowd(_)))
-    {
-        report = page::report_with_crowd();
-    }
+    let report = page::report("bumerang-synthetic");
     let html = report::render(&report, Format::Html, false);
     let svgs = page::svgs(&html);
     assert!(svgs.len() >= 10, "{} plots", svgs.len());

@@ -4,7 +4,7 @@
 
 mod page;
 
-use fbs::report::{self, CaseReport, Format};
+use fbs::report::{self, Format};
 
 fn settings() -> insta::Settings {
     let mut s = insta::Settings::clone_current();
@@ -43,7 +43,7 @@ fn the_example_report_draws_every_plot() {
         .iter()
         .map(|s| page::attribute(s, "aria-label").unwrap())
         .collect();
-    let mut expected = vec![
+    let expected = vec![
         "deck in plan",
         "mode V2 shape",
         "acceleration history subject_50 S22",
@@ -52,15 +52,9 @@ fn the_example_report_draws_every_plot() {
         "peak acceleration over d and e sweep_65 S22",
         "relative difference over d and e sweep_65 S22",
         "acceleration history sweep_65 @ +2.19 m S22",
+        "crowd peak acceleration against density flow S22",
+        "walking speed against density flow",
     ];
-    let crowd = report
-        .cases
-        .iter()
-        .any(|c| matches!(c, CaseReport::Crowd(_)));
-    if crowd {
-        expected.push("crowd peak acceleration against density flow S22");
-        expected.push("walking speed against density flow");
-    }
     assert_eq!(labels, expected);
     // A walker's history holds the limits of the checks and rules that apply to it, not the
     // crowd check.
@@ -89,7 +83,7 @@ fn the_example_report_draws_every_plot() {
 
 #[test]
 fn crowd_plots_show_figure_11_and_the_speed_against_weidmann() {
-    let report = page::report_with_crowd();
+    let report = page::report("bumerang-synthetic");
     let html = report::render(&report, Format::Html, false);
     assert_self_contained(&html);
     let svgs = page::svgs(&html);
@@ -117,7 +111,6 @@ fn crowd_plots_show_figure_11_and_the_speed_against_weidmann() {
     assert!(speeds.contains("Weidmann (1993)"));
     // The table lists every density with its mean ± sd.
     assert!(html.contains("<td class=\"num\">1.50 ped/m²</td>"));
-    settings().bind(|| insta::assert_snapshot!("html_synthetic_crowd", page::outline(&html)));
 }
 
 #[test]

@@ -1,95 +1,24 @@
-//! Shared by the HTML tests: the example's report, a hand-made crowd study to draw until the
-//! crowd simulator produces one, and a readable outline of a page.
+//! Shared by the HTML tests: the reports of the example scenarios and a readable outline of a
+//! page.
 
 // Each test crate uses part of this module.
 #![allow(dead_code)]
 
 use std::path::Path;
 
-use fbs::assess::observations::Stats;
-use fbs::report::{
-    CaseReport, CrowdReport, DensityReport, MethodReport, Ordered, PointReport, Report,
-};
-use fbs::solve::weidmann::weidmann;
+use fbs::report::Report;
 
-/// The report of `scenarios/NAME.fbs`, as `fbs run` builds it.
+/// Monte Carlo runs per crowd density in these tests (the example's study runs 150).
+pub const CROWD_RUNS: u32 = 4;
+
+/// The report of `scenarios/NAME.fbs`, as `fbs run --runs 4` builds it.
 pub fn report(name: &str) -> Report {
     let path = format!("scenarios/{name}.fbs");
     let loaded = fbs::load(Path::new(&path))
         .unwrap_or_else(|f| panic!("{}", f.render(fbs::diag::Style::Plain)));
     let layers = [fbs::pipeline::scenario_layer(&loaded.scenario.rules)];
-    fbs::pipeline::run(name, &loaded.scenario, &layers).expect("solves")
-}
-
-/// A crowd study shaped like the paper's Figure 11 at the example's response section S22:
-/// the mean peak rises to 0.9 ped/m² and falls beyond, coupled above bending at C and below
-/// at A, sd shrinking with density; speeds follow Weidmann's law less 2 %.
-pub fn synthetic_crowd() -> CrowdReport {
-    let points = [("A", -1.81, 0.62), ("G", 0.0, 0.97), ("C", 2.19, 1.45)];
-    let densities = (2..=15)
-        .map(|k| {
-            let rho = k as f64 / 10.0;
-            let hump = 1.3 * rho / 0.9 * (1.0 - rho / 0.9).exp();
-            let stats = |mean: f64| Stats {
-                mean,
-                sd: mean * (0.26 - 0.1 * rho),
-                p95: mean * 1.3,
-                max: mean * 1.6,
-            };
-            let method = |name: &'static str, scale: &dyn Fn(f64) -> f64| MethodReport {
-                method: name,
-                section: "S22".into(),
-                points: points
-                    .iter()
-                    .map(|&(p, e, c)| {
-                        let mean = hump * scale(c);
-                        let point = PointReport {
-                            e_m: e,
-                            peak_accel: Some(stats(mean)),
-                            rms_accel: Some(stats(0.6 * mean)),
-                            peak_velocity: None,
-                            peak_displacement: None,
-                            peak_accel_vs_coupled: None,
-                        };
-                        (p.to_owned(), point)
-                    })
-                    .collect::<Ordered<_>>(),
-                excluded_modes: Vec::new(),
-            };
-            DensityReport {
-                density_ped_m2: rho,
-                n_pedestrians: (rho * 283.6).round() as usize,
-                mean_speed_m_s: 0.98 * weidmann(rho),
-                weidmann_speed_m_s: weidmann(rho),
-                mean_pacing_hz: 1.9 - 0.2 * rho,
-                results: vec![
-                    method("bending", &|_| 1.0),
-                    method("coupled", &|c| c),
-                    method("factors", &|c| c * 1.001),
-                ],
-            }
-        })
-        .collect();
-    CrowdReport {
-        case: "flow".into(),
-        runs: 150,
-        factors: Vec::new(),
-        densities,
-    }
-}
-
-/// The example's report with the hand-made crowd study in place of its (not yet computed)
-/// crowd results.
-pub fn report_with_crowd() -> Report {
-    let mut report = report("bumerang-synthetic");
-    if !report
-        .cases
-        .iter()
-        .any(|c| matches!(c, CaseReport::Crowd(_)))
-    {
-        report.cases.push(CaseReport::Crowd(synthetic_crowd()));
-    }
-    report
+    let scenario = loaded.scenario.with_crowd_runs(CROWD_RUNS);
+    fbs::pipeline::run(name, &scenario, &layers).expect("solves")
 }
 
 /// Every inline `<svg>` element of `html`, whole.
