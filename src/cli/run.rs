@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 
 use super::{Exit, report, write_atomically};
 use crate::assess::outcome::Outcome;
@@ -134,9 +134,17 @@ fn progress_bar(name: &str) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(0).with_message(name.to_owned());
-    let style = ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} jobs, {eta} left")
-        .expect("a valid template")
-        .progress_chars("=> ");
+    let style = ProgressStyle::with_template(
+        "{msg} [{bar:30}] {pos}/{len} jobs ({rate} per second), {eta} left",
+    )
+    .expect("a valid template")
+    .with_key(
+        "rate",
+        |state: &ProgressState, w: &mut dyn std::fmt::Write| {
+            let _ = write!(w, "{:.0}", state.per_sec());
+        },
+    )
+    .progress_chars("=> ");
     bar.set_style(style);
     bar
 }
