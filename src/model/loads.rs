@@ -18,6 +18,12 @@ use crate::syntax::ast::{
 /// Weidmann's jam density, ped/m²: the walking speed is zero there, so no flow is left.
 pub const JAM_DENSITY: f64 = 5.4;
 
+/// The densiest crowd a scenario may ask for, ped/m². The crowd model is calibrated to
+/// Weidmann's law over 0.2 … 1.5 ped/m²; 60 runs of 140 s at 1.75, 2.0 and 2.5 ped/m² ran
+/// stable but walked 20–55 % slower than Weidmann; at 3 ped/m² and more, bodies pressed
+/// together can make the integration diverge.
+pub const MAX_CROWD_DENSITY: f64 = 2.5;
+
 /// Most values a list or range may expand to.
 pub const MAX_VALUES: usize = 1000;
 
@@ -412,14 +418,18 @@ fn crowd(cx: &mut Ctx, name: &Name, body: &ast::Block<CrowdStmt>) -> Option<Crow
     let densities = density
         .required(cx, &what, "density 0.2 to 1.5 step 0.1 ped/m^2", block)
         .and_then(|v| values(cx, v, Slot::new("density", Dim::Density)).and_then(|d| {
-            let bad = d.iter().find(|x| !(**x > 0.0 && **x < JAM_DENSITY));
+            let bad = d.iter().find(|x| !(**x > 0.0 && **x <= MAX_CROWD_DENSITY));
             let r = match bad {
                 None => Ok(d),
                 Some(x) => Err(Problem::new(
                     Code::OutOfRange,
-                    format!("density {x} ped/m² is outside 0 … {JAM_DENSITY} ped/m²"),
-                    "not a walking crowd",
-                    format!("densities are positive and below Weidmann's jam density of {JAM_DENSITY} ped/m², where walking stops"),
+                    format!("density {x} ped/m² is outside 0 … {MAX_CROWD_DENSITY} ped/m²"),
+                    "beyond the crowd model",
+                    format!(
+                        "the Social Force crowd follows Weidmann's law over 0.2 … 1.5 ped/m² and is tested \
+                         stable up to {MAX_CROWD_DENSITY} ped/m²; denser crowds press their bodies together \
+                         (walking stops at {JAM_DENSITY} ped/m²) and the model does not apply"
+                    ),
                 )),
             };
             cx.ok(r, values_span(v))

@@ -15,7 +15,7 @@ mod rules;
 mod table;
 pub mod units;
 
-pub use loads::JAM_DENSITY;
+pub use loads::{JAM_DENSITY, MAX_CROWD_DENSITY};
 pub use scenario::*;
 
 use crate::diag::{Code, Diagnostic, Problem};
