@@ -19,6 +19,25 @@ pub enum Job {
     Crowd(CrowdJob),
 }
 
+impl Job {
+    /// A rough measure of the job's cost, for progress bars and their time left: the
+    /// body-seconds it simulates. A walker's crossing counts as one body for the deck length
+    /// in metres (a crossing at 1 m/s); a crowd realisation as every pedestrian on the deck
+    /// through the warm-up and the analysed window.
+    pub fn work(&self, scenario: &Scenario) -> f64 {
+        match self {
+            Job::Walker(_) => scenario.deck.length(),
+            Job::Crowd(job) => match &scenario.cases[job.case] {
+                LoadCase::Crowd(crowd) => {
+                    (crowd.densities[job.density] * scenario.deck.area()).round()
+                        * (crowd.warmup + crowd.duration)
+                }
+                LoadCase::Pedestrian(_) => scenario.deck.length(),
+            },
+        }
+    }
+}
+
 /// One walker crossing: a `pedestrian` case, or one offset of its sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WalkerJob {

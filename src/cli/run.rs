@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressState, ProgressStyle};
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Exit, report, write_atomically};
 use crate::assess::outcome::Outcome;
@@ -16,7 +16,7 @@ use crate::assess::rules::selection::Layer;
 use crate::config::{self, Config};
 use crate::diag::suggest;
 use crate::report::{self as reports, Format, Report};
-use crate::solve::{Control, SolveError};
+use crate::solve::{Control, Progress, SolveError};
 use crate::{Loaded, pipeline};
 
 #[derive(Debug, Args)]
@@ -89,9 +89,16 @@ pub fn run(args: &RunArgs) -> Exit {
             None => p.loaded.scenario.clone(),
         };
         let bar = progress_bar(&p.name);
-        let tick = |done: usize, total: usize| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
+        // The bar advances by work (body-seconds simulated), so that its time left holds when
+        // the densest crowds come last; the message counts jobs.
+        let tick = |progress: Progress| {
+            bar.set_length(progress.work.round() as u64);
+            bar.set_position(progress.work_done.round() as u64);
+            let rate = progress.done as f64 / bar.elapsed().as_secs_f64().max(1e-3);
+            bar.set_message(format!(
+                "{}/{} jobs, {rate:.0} per second",
+                progress.done, progress.jobs
+            ));
         };
         let control = Control {
             progress: Some(&tick),
@@ -133,18 +140,11 @@ fn progress_bar(name: &str) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(0).with_message(name.to_owned());
-    let style = ProgressStyle::with_template(
-        "{msg} [{bar:30}] {pos}/{len} jobs ({rate} per second), {eta} left",
-    )
-    .expect("a valid template")
-    .with_key(
-        "rate",
-        |state: &ProgressState, w: &mut dyn std::fmt::Write| {
-            let _ = write!(w, "{:.0}", state.per_sec());
-        },
-    )
-    .progress_chars("=> ");
+    let bar = ProgressBar::new(0).with_prefix(name.to_owned());
+    let style =
+        ProgressStyle::with_template("{prefix} [{bar:30}] {percent:>3} % ({msg}), {eta} left")
+            .expect("a valid template")
+            .progress_chars("=> ");
     bar.set_style(style);
     bar
 }

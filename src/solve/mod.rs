@@ -18,7 +18,8 @@ mod testing;
 #[cfg(test)]
 mod tests;
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -76,11 +77,23 @@ pub enum JobOutput {
     CrowdRun(CrowdRun),
 }
 
-/// What a long run reports and obeys: `progress(done, total)` after each finished job (from
-/// any thread), and `cancel`, checked before each job starts.
+/// How far a run has got, as reported after each finished job.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Jobs finished and in all.
+    pub done: usize,
+    pub jobs: usize,
+    /// The [`Job::work`] of the finished jobs, and of all: crowd realisations at high density
+    /// cost several times those at low density, so time left is estimated from these.
+    pub work_done: f64,
+    pub work: f64,
+}
+
+/// What a long run reports and obeys: `progress` after each finished job (from any thread),
+/// and `cancel`, checked before each job starts.
 #[derive(Clone, Copy, Default)]
 pub struct Control<'a> {
-    pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+    pub progress: Option<&'a (dyn Fn(Progress) + Sync)>,
     pub cancel: Option<&'a AtomicBool>,
 }
 
@@ -126,17 +139,30 @@ pub fn run_with(
     jobs: &[Job],
     control: Control,
 ) -> Result<Vec<JobResult>, SolveError> {
-    let done = AtomicUsize::new(0);
     let cancelled = || control.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let work: Vec<f64> = jobs.iter().map(|job| job.work(scenario)).collect();
+    let total = work.iter().sum();
+    // Jobs and work finished so far, updated together.
+    let finished = Mutex::new((0, 0.0));
     let outputs: Vec<Result<JobOutput, SolveError>> = jobs
         .par_iter()
-        .map(|job| {
+        .zip(&work)
+        .map(|(job, &cost)| {
             if cancelled() {
                 return Err(SolveError::Cancelled);
             }
             let out = run_job(scenario, job);
             if let Some(progress) = control.progress {
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
+                let mut f = finished
+                    .lock()
+                    .unwrap_or_else(|poisoned| poisoned.into_inner());
+                *f = (f.0 + 1, f.1 + cost);
+                progress(Progress {
+                    done: f.0,
+                    jobs: jobs.len(),
+                    work_done: f.1,
+                    work: total,
+                });
             }
             out
         })

@@ -307,7 +307,7 @@ mod tests {
     use crate::model::{Checked, Crowd, Direction, LogNormal, Normal};
     use crate::plan::{Job, plan};
     use crate::solve::testing::{analysis, scenario, sine_mode, uniform_deck};
-    use crate::solve::{Control, JobResult, SolveError, run, run_with};
+    use crate::solve::{Control, JobResult, Progress, SolveError, run, run_with};
 
     /// A 30 m span, 3 m wide with G 0.2 m off the centreline, one mode with torsion, and a
     /// short crowd case at two densities.
@@ -428,9 +428,12 @@ mod tests {
         let s = crowd_scenario(2);
         let jobs = plan(&s);
         let seen = AtomicUsize::new(0);
-        let progress = |done: usize, total: usize| {
-            assert_eq!(total, 4);
-            seen.fetch_max(done, Ordering::Relaxed);
+        let work = jobs.iter().map(|j| j.work(&s)).sum::<f64>();
+        let progress = |p: Progress| {
+            assert_eq!(p.jobs, 4);
+            assert_eq!(p.work, work);
+            assert!(p.work_done > 0.0 && p.work_done <= work * (1.0 + 1e-12));
+            seen.fetch_max(p.done, Ordering::Relaxed);
         };
         let control = Control {
             progress: Some(&progress),
