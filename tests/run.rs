@@ -121,6 +121,15 @@ fn out_writes_every_format_and_nothing_else() {
         "the printed and the written text report agree"
     );
     assert!(text(&out.stderr).starts_with("wrote "));
+    // Reports are files like any other (0o666 less the umask), not owner-only temporaries.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let reference = dir.join("reference");
+        std::fs::write(&reference, "").unwrap();
+        assert_eq!(mode(&dir.join("reports/bridge.json")), mode(&reference));
+    }
 }
 
 #[test]
