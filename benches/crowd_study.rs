@@ -10,7 +10,7 @@
 
 use std::time::Instant;
 
-use fbs::solve::crowd::calibration::{Setup, paper_densities, speed_density_table};
+use fbs::solve::crowd::calibration::{Setup, paper_densities, speed_density_table, table};
 use fbs::solve::crowd::{JobId, Population, SfmParams, Walls, Window, realise};
 use rayon::prelude::*;
 
@@ -85,25 +85,6 @@ fn study(runs: u32) {
     );
 }
 
-fn print(title: &str, rows: &[fbs::solve::crowd::calibration::Row]) {
-    println!("{title}");
-    println!("  ρ (ped/m²)    N   measured (m/s)  sd    Weidmann  error   pacing (Hz)");
-    for r in rows {
-        println!(
-            "  {:>9.1} {:>5} {:>10.3} {:>9.3} {:>9.3} {:>+6.1} % {:>9.3}",
-            r.density,
-            r.n_pedestrians,
-            r.measured,
-            r.sd,
-            r.weidmann,
-            100.0 * r.error,
-            r.mean_pacing
-        );
-    }
-    let worst = rows.iter().map(|r| r.error.abs()).fold(0.0, f64::max);
-    println!("  worst |error| {:.1} %", 100.0 * worst);
-}
-
 fn calibrate(runs: u32) {
     let params = SfmParams::default();
     for (title, setup) in [
@@ -115,13 +96,11 @@ fn calibrate(runs: u32) {
     ] {
         let start = Instant::now();
         let rows = speed_density_table(&params, &setup).expect("calibration");
-        print(
-            &format!(
-                "{title}, {runs} runs ({:.0} s)",
-                start.elapsed().as_secs_f64()
-            ),
-            &rows,
+        let title = format!(
+            "{title}, {runs} runs ({:.0} s)",
+            start.elapsed().as_secs_f64()
         );
+        print!("{}", table(&title, &rows));
     }
 }
 
@@ -131,6 +110,9 @@ fn timestep(runs: u32) {
     for dt in [base.dt, base.dt / 2.0] {
         let params = SfmParams { dt, ..base };
         let rows = speed_density_table(&params, &setup).expect("calibration");
-        print(&format!("corridor, Δt = {dt} s, {runs} runs"), &rows);
+        print!(
+            "{}",
+            table(&format!("corridor, Δt = {dt} s, {runs} runs"), &rows)
+        );
     }
 }

@@ -339,3 +339,33 @@ fn rules_lists_every_rule_and_explain_gives_clause_and_source() {
     let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
     assert_eq!(json["status"], "unverified");
 }
+
+#[test]
+fn calibrate_measures_the_crowd_against_weidmann_on_the_scenarios_deck() {
+    let out = fbs(
+        root(),
+        &["calibrate", "scenarios/crowd-quick.fbs", "--runs", "2"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(
+        table.starts_with(
+            "crowd `commuters` on the deck of scenarios/crowd-quick.fbs, 2 runs of 20 s + 60 s"
+        ),
+        "{table}"
+    );
+    // One row per density of the crowd: ρ, N = round(ρ × 120 m²), …, Weidmann's speed.
+    let rows: Vec<&str> = table.lines().filter(|l| l.contains(" %  ")).collect();
+    assert_eq!(rows.len(), 2, "{table}");
+    assert!(rows[0].trim_start().starts_with("0.5    60") && rows[0].contains("1.298"));
+    assert!(rows[1].trim_start().starts_with("0.8    96") && rows[1].contains("1.165"));
+    assert!(table.contains("worst |error|"));
+    let invalid = fbs(
+        root(),
+        &[
+            "calibrate",
+            "scenarios/invalid/density-beyond-crowd-model.fbs",
+        ],
+    );
+    assert_eq!(invalid.status.code(), Some(2));
+}

@@ -15,6 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+mod calibrate;
 mod rules;
 mod run;
 
@@ -95,6 +96,14 @@ enum Command {
     Rules(rules::RulesArgs),
     /// Explain one rule: what it checks, its clause, limits and source
     Explain(rules::ExplainArgs),
+    /// Measure the crowd model's walking speed against Weidmann's law on a scenario's deck
+    ///
+    /// Simulates each crowd case of the scenario (its population, densities, warm-up and
+    /// duration; without one, the paper's crowd at 0.2 … 1.5 ped/m²) on the scenario's deck
+    /// and prints the mean walking speed per density beside Weidmann's
+    /// v(ρ) = 1.34 (1 − exp(−1.913 (1/ρ − 1/5.4))) m/s. The model was calibrated to within
+    /// ±5 % on an 83 m × 3.5 m corridor; this shows whether that holds on your deck.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -143,6 +152,7 @@ where
         Command::Fmt(args) => fmt(&args),
         Command::Rules(args) => rules::rules(&args),
         Command::Explain(args) => rules::explain(&args),
+        Command::Calibrate(args) => calibrate::calibrate(&args),
     }
 }
 

@@ -134,6 +134,35 @@ pub fn speed_density_table(params: &SfmParams, setup: &Setup) -> Result<Vec<Row>
         .collect())
 }
 
+/// A speed–density table as aligned text under `title`, with the worst error last.
+pub fn table(title: &str, rows: &[Row]) -> String {
+    let mut out = format!(
+        "{title}\n  ρ (ped/m²)    N   measured (m/s)  sd    Weidmann  error   pacing (Hz)\n"
+    );
+    for r in rows {
+        out.push_str(&format!(
+            "  {:>9.1} {:>5} {:>10.3} {:>9.3} {:>9.3} {:>+6.1} % {:>9.3}\n",
+            r.density,
+            r.n_pedestrians,
+            r.measured,
+            r.sd,
+            r.weidmann,
+            100.0 * r.error,
+            r.mean_pacing
+        ));
+    }
+    out.push_str(&format!(
+        "  worst |error| {:.1} %\n",
+        100.0 * worst_error(rows)
+    ));
+    out
+}
+
+/// The largest |measured / Weidmann − 1| of a table.
+pub fn worst_error(rows: &[Row]) -> f64 {
+    rows.iter().map(|r| r.error.abs()).fold(0.0, f64::max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
