@@ -3,37 +3,7 @@
 
 use std::fmt::Write;
 
-use serde::Serialize;
-
 use super::registry::{self, RuleInfo, Status};
-
-/// A rule as `fbs explain --format json` and `fbs rules --format json` give it.
-#[derive(Debug, Serialize)]
-pub struct RuleDoc {
-    pub code: &'static str,
-    pub set: &'static str,
-    pub summary: &'static str,
-    pub status: Status,
-    pub clause: &'static str,
-    pub limits: &'static str,
-    pub source: &'static str,
-    pub explanation: &'static str,
-}
-
-impl From<&RuleInfo> for RuleDoc {
-    fn from(r: &RuleInfo) -> RuleDoc {
-        RuleDoc {
-            code: r.code,
-            set: r.set,
-            summary: r.summary,
-            status: r.status,
-            clause: r.clause,
-            limits: r.limits,
-            source: r.source,
-            explanation: r.explanation,
-        }
-    }
-}
 
 fn status_word(status: Status) -> &'static str {
     match status {
@@ -83,8 +53,7 @@ pub fn table() -> String {
 
 /// The registry as JSON.
 pub fn table_json() -> String {
-    let docs: Vec<RuleDoc> = registry::RULES.iter().map(RuleDoc::from).collect();
-    let mut s = serde_json::to_string_pretty(&docs).expect("rule docs serialise");
+    let mut s = serde_json::to_string_pretty(registry::RULES).expect("rule docs serialise");
     s.push('\n');
     s
 }
@@ -103,7 +72,7 @@ pub fn explain(rule: &RuleInfo) -> String {
 
 /// One rule as JSON.
 pub fn explain_json(rule: &RuleInfo) -> String {
-    let mut s = serde_json::to_string_pretty(&RuleDoc::from(rule)).expect("rule docs serialise");
+    let mut s = serde_json::to_string_pretty(rule).expect("rule docs serialise");
     s.push('\n');
     s
 }

@@ -18,7 +18,8 @@ pub enum Status {
 }
 
 /// A rule's entry in the registry; each rule's own file defines it beside its explanation.
-#[derive(Debug, Clone, Copy)]
+/// It serialises as `fbs rules --format json` and `fbs explain --format json` give it.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
 pub struct RuleInfo {
     pub code: &'static str,
     /// The rule set it belongs to (`en1990`, `setra`, `hivoss`).
@@ -35,6 +36,7 @@ pub struct RuleInfo {
     /// Markdown: what it checks, why, and the source (`fbs explain CODE`).
     pub explanation: &'static str,
     /// Produces the rule's findings.
+    #[serde(skip)]
     pub evaluate: fn(&Context) -> Vec<Finding>,
 }
 
