@@ -244,6 +244,13 @@ impl Method {
     }
 }
 
+/// A method serialises as its keyword (`"coupled"`), as the JSON contract has it.
+impl serde::Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.keyword())
+    }
+}
+
 /// `response at SECTION points …`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Response {

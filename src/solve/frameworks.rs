@@ -122,7 +122,6 @@ pub struct Exclusion {
 /// One method's results at the points of one response section.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MethodResult {
-    #[serde(serialize_with = "method_keyword")]
     pub method: Method,
     /// Index into `Analysis::responses`.
     pub response: usize,
@@ -132,10 +131,6 @@ pub struct MethodResult {
     pub excluded: Vec<Exclusion>,
     /// One per point of the response, in its order.
     pub points: Vec<PointResult>,
-}
-
-fn method_keyword<S: serde::Serializer>(method: &Method, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(method.keyword())
 }
 
 /// One method's response at one point.

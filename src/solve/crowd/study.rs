@@ -46,7 +46,6 @@ pub struct CrowdRun {
 /// One method's peak metrics at the points of one response section in one realisation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunResult {
-    #[serde(serialize_with = "method_keyword")]
     pub method: Method,
     /// Index into `Analysis::responses`.
     pub response: usize,
@@ -55,10 +54,6 @@ pub struct RunResult {
     pub excluded: Vec<Exclusion>,
     /// Per point of the response, in its order; `None` where the method has no estimate.
     pub points: Vec<Option<Metrics>>,
-}
-
-fn method_keyword<S: serde::Serializer>(method: &Method, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(method.keyword())
 }
 
 /// A crowd case's Monte Carlo statistics (the data behind the paper's Figure 11 and
@@ -100,7 +95,6 @@ pub struct DensityResult {
 /// One method's statistics at the points of one response section.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CrowdMethodResult {
-    #[serde(serialize_with = "method_keyword")]
     pub method: Method,
     /// Index into `Analysis::responses`.
     pub response: usize,
@@ -304,7 +298,7 @@ mod tests {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
     use super::*;
-    use crate::model::{Checked, Crowd, Direction, LogNormal, Normal};
+    use crate::model::{Checked, Crowd, Direction};
     use crate::plan::{Job, plan};
     use crate::solve::testing::{analysis, scenario, sine_mode, uniform_deck};
     use crate::solve::{Control, JobResult, Progress, SolveError, run, run_with};
@@ -320,14 +314,8 @@ mod tests {
             name: "flow".into(),
             densities: vec![0.3, 1.0],
             runs,
-            speed: Normal {
-                mean: 1.34,
-                sd: 0.26,
-            },
-            mass: LogNormal {
-                mean: 73.85,
-                sd: 15.68,
-            },
+            speed: Population::paper().speed,
+            mass: Population::paper().mass,
             duration: 15.0,
             warmup: 5.0,
             seed: 7,
