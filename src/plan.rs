@@ -7,6 +7,7 @@
 use serde::Serialize;
 
 use crate::model::{Checked, LoadCase, Path, Scenario};
+use crate::solve::crowd::crowd_size;
 use crate::solve::walk::WalkPath;
 
 /// One unit of solver work.
@@ -29,8 +30,8 @@ impl Job {
             Job::Walker(_) => scenario.deck.length(),
             Job::Crowd(job) => match &scenario.cases[job.case] {
                 LoadCase::Crowd(crowd) => {
-                    (crowd.densities[job.density] * scenario.deck.area()).round()
-                        * (crowd.warmup + crowd.duration)
+                    let n = crowd_size(crowd.densities[job.density], scenario.deck.area());
+                    n as f64 * (crowd.warmup + crowd.duration)
                 }
                 LoadCase::Pedestrian(_) => scenario.deck.length(),
             },

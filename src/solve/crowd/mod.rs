@@ -79,6 +79,11 @@ pub struct Realisation {
     pub footfalls: Vec<Footfall>,
 }
 
+/// N = round(ρ × area): the pedestrians of a crowd held at `density` ped/m² on `area` m².
+pub fn crowd_size(density: f64, area: f64) -> usize {
+    (density * area).round() as usize
+}
+
 /// Simulates one realisation at `density` ped/m² and returns its footfalls and averages.
 ///
 /// Footfalls are kept when their contact, from the heel strike to T_c = 1/(0.76 f_s) later
@@ -95,7 +100,7 @@ pub fn realise(
     with_footfalls: bool,
 ) -> Result<Realisation, CrowdError> {
     let area = walls.area();
-    let n = (density * area).round() as usize;
+    let n = crowd_size(density, area);
     if n == 0 {
         return Err(CrowdError::Empty { density, area });
     }
