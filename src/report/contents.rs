@@ -273,6 +273,15 @@ pub struct FindingReport {
     pub governing: Option<Governing>,
 }
 
+impl FindingReport {
+    /// ` (where the governing value was found)`, or nothing: the tail of the finding's message.
+    pub fn place_suffix(&self) -> String {
+        self.governing
+            .as_ref()
+            .map_or(String::new(), |g| format!(" ({})", g.describe()))
+    }
+}
+
 /// The verdict and the checks and rule codes that decided it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VerdictReport {

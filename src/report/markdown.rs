@@ -73,10 +73,7 @@ pub fn render(report: &Report) -> String {
     if !report.findings.is_empty() {
         out.push_str("| | rule | finding |\n|---|---|---|\n");
         for f in &report.findings {
-            let at = f
-                .governing
-                .as_ref()
-                .map_or(String::new(), |g| format!(" ({})", g.describe()));
+            let at = f.place_suffix();
             let _ = writeln!(
                 out,
                 "| {} | `{}` | {}{} |",

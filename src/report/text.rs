@@ -391,10 +391,7 @@ fn outcomes(report: &Report, styled: bool) -> String {
             .max()
             .unwrap_or(0);
         for f in &report.findings {
-            let at = f
-                .governing
-                .as_ref()
-                .map_or(String::new(), |g| format!(" ({})", g.describe()));
+            let at = f.place_suffix();
             let _ = writeln!(
                 out,
                 "  {} {:width$}   {}{at}",
