@@ -84,9 +84,14 @@ pub fn run(args: &RunArgs) -> Exit {
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::Relaxed));
     let mut exit = Exit::Ok;
     for p in &planned {
+        // Only a quick look (`--runs`) needs a scenario of its own.
+        let cut;
         let scenario = match args.runs {
-            Some(runs) => p.loaded.scenario.clone().with_crowd_runs(runs.get()),
-            None => p.loaded.scenario.clone(),
+            Some(runs) => {
+                cut = p.loaded.scenario.clone().with_crowd_runs(runs.get());
+                &cut
+            }
+            None => &p.loaded.scenario,
         };
         let bar = progress_bar(&p.name);
         // The bar advances by work (body-seconds simulated), so that its time left holds when
@@ -104,7 +109,7 @@ pub fn run(args: &RunArgs) -> Exit {
             progress: Some(&tick),
             cancel: Some(&INTERRUPTED),
         };
-        let outcome = pipeline::run_with(&p.name, &scenario, &p.layers, control);
+        let outcome = pipeline::run_with(&p.name, scenario, &p.layers, control);
         bar.finish_and_clear();
         let report = match outcome {
             Ok(report) => report,
