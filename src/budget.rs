@@ -12,9 +12,13 @@
 //!   each, README "Performance"), integration nodes × modes (each mode's oscillators and force)
 //!   and × modes × point histories (each point's history and metrics), and footfall-force
 //!   samples × modes;
-//! - **memory**, in bytes: what stays until the report is written (a walker's acceleration
-//!   histories at every point, a crowd realisation's peak metrics, every job and its result)
-//!   and what the jobs running at once hold (footfalls, modal forces and responses).
+//! - **memory**, in bytes: what stays until the report is written (every job and its result,
+//!   a crowd realisation's peak metrics, and the acceleration histories the run records, see
+//!   [`Record`]: none, one job's per pedestrian case for the HTML report, or every job's)
+//!   and what the jobs running at once hold (footfalls, modal forces and responses, and the
+//!   histories of a job that records them).
+//!
+//! A sharded run (`--shard K/N`) is estimated for its own share of the jobs.
 //!
 //! The rates are this machine's measurements rounded up, so the estimate is an upper bound to
 //! within a factor of about two; the budget is set far above the paper's full study (about
@@ -25,7 +29,8 @@ use crate::diag::Warned;
 use crate::diag::{Code, Diagnostic, Problem};
 use crate::load::{Failure, Loaded};
 use crate::model::{LoadCase, Method, Path, Scenario, crowd_size, pacing_from_speed};
-use crate::plan::WalkPath;
+use crate::plan::{Shard, WalkPath};
+use crate::solve::Record;
 use crate::solve::crowd::SfmParams;
 use crate::solve::load::footfall::contact_time;
 use crate::solve::walk;
@@ -59,8 +64,8 @@ const SAMPLE: (f64, f64) = (20.0, 4.0);
 /// Instructions per job beyond its steps: drawing a crowd, setting up the grid, merging.
 const JOB: f64 = 1e5;
 
-/// Bytes held per job until the end: the job, its result in the list of results, and for a
-/// crowd realisation its peak metrics (per point history).
+/// Bytes held per job until the end: the job, its result in the list of results, and its
+/// peak metrics (per point history; for a walker also the d–e profiles).
 const JOB_BYTES: f64 = 400.0;
 const POINT_BYTES: f64 = 200.0;
 
@@ -82,6 +87,40 @@ impl Default for Budget {
         Budget {
             instructions: INSTRUCTIONS,
             bytes: BYTES,
+        }
+    }
+}
+
+/// How a scenario is run, as far as its cost depends on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Run {
+    /// At most this many realisations per crowd density (`fbs run --runs`), if given.
+    pub runs: Option<u32>,
+    /// Jobs that run at once.
+    pub threads: usize,
+    /// The acceleration histories kept until the report is written.
+    pub record: Record,
+    /// Only this shard's share of the jobs runs here (`fbs run --shard K/N`).
+    pub shard: Option<Shard>,
+}
+
+impl Run {
+    /// A whole run on `threads` threads keeping what the HTML report draws.
+    pub fn on(threads: usize) -> Run {
+        Run {
+            runs: None,
+            threads,
+            record: Record::Drawn,
+            shard: None,
+        }
+    }
+
+    /// A whole run on `threads` threads that writes the HTML report (which draws histories)
+    /// if `html`, else only reports that need none.
+    pub fn for_report(threads: usize, html: bool) -> Run {
+        Run {
+            record: if html { Record::Drawn } else { Record::None },
+            ..Run::on(threads)
         }
     }
 }
@@ -115,8 +154,14 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// The cost of `scenario` run on `threads` threads.
+    /// The cost of `scenario` run on `threads` threads, keeping what the HTML report draws.
     pub fn of(scenario: &Scenario, threads: usize) -> Estimate {
+        Estimate::for_run(scenario, Run::on(threads))
+    }
+
+    /// The cost of `scenario` run as `run` says (its `runs` cut is the caller's to apply).
+    pub fn for_run(scenario: &Scenario, run: Run) -> Estimate {
+        let threads = run.threads;
         let step = scenario.analysis.max_step(&scenario.modes);
         let shortened_by = (step < scenario.analysis.time_step).then(|| {
             (0..scenario.modes.len())
@@ -127,9 +172,9 @@ impl Estimate {
                 .unwrap_or(0)
         });
         let shape = Shape::of(scenario, step);
-        let cases = (scenario.cases.iter().enumerate())
+        let mut cases: Vec<CaseCost> = (scenario.cases.iter().enumerate())
             .map(|(case, load)| match load {
-                LoadCase::Pedestrian(_) => walker_cost(scenario, case, &shape),
+                LoadCase::Pedestrian(_) => walker_cost(scenario, case, &shape, run.record),
                 LoadCase::Crowd(_) => crowd_cost(scenario, case, &shape),
                 // A guide's load case is a closed-form sheet per mode, not a time history.
                 LoadCase::Code(_) => CaseCost {
@@ -142,6 +187,9 @@ impl Estimate {
                 },
             })
             .collect();
+        if let Some(shard) = run.shard {
+            shard_share(&mut cases, shard);
+        }
         Estimate {
             cases,
             threads: threads.max(1),
@@ -222,40 +270,40 @@ impl Estimate {
     }
 }
 
-/// `loaded` if its estimate on `threads` threads, with every crowd cut to at most `runs`
-/// realisations (`fbs run --runs`), fits the default [`Budget`] or `allow_large` lifts it;
-/// otherwise the E180 failure, with the scenario's sources to render it.
+/// `loaded` if its estimate for `run` (every crowd cut to at most `run.runs` realisations,
+/// `fbs run --runs`) fits the default [`Budget`] or `allow_large` lifts it; otherwise the
+/// E180 failure, with the scenario's sources to render it.
 pub fn enforce(
     loaded: Warned<Loaded>,
-    runs: Option<u32>,
-    threads: usize,
+    run: Run,
     allow_large: bool,
 ) -> Result<Warned<Loaded>, Failure> {
     let Warned { output, warnings } = loaded;
-    enforce_loaded(output, runs, threads, allow_large).map(|l| Warned::new(l, warnings))
+    enforce_loaded(output, run, allow_large).map(|l| Warned::new(l, warnings))
 }
 
 /// [`enforce`] for a scenario whose warnings are already printed.
-pub fn enforce_loaded(
-    loaded: Loaded,
-    runs: Option<u32>,
-    threads: usize,
-    allow_large: bool,
-) -> Result<Loaded, Failure> {
+pub fn enforce_loaded(loaded: Loaded, run: Run, allow_large: bool) -> Result<Loaded, Failure> {
     if allow_large {
         return Ok(loaded);
     }
-    let estimate = match runs {
-        Some(runs) => Estimate::of(&loaded.scenario.clone().with_crowd_runs(runs), threads),
-        None => Estimate::of(&loaded.scenario, threads),
-    };
-    match estimate.within(&Budget::default(), &loaded) {
-        Ok(()) => Ok(loaded),
-        Err(diagnostic) => Err(Failure {
+    match over_budget(&loaded, run) {
+        None => Ok(loaded),
+        Some(diagnostic) => Err(Failure {
             sources: loaded.sources,
             diagnostics: vec![diagnostic],
         }),
     }
+}
+
+/// The E180 error if `loaded` run as `run` says exceeds the default [`Budget`]: an estimate
+/// from the scenario alone, cheap enough for every keystroke in the editor.
+pub fn over_budget(loaded: &Loaded, run: Run) -> Option<Diagnostic> {
+    let estimate = match run.runs {
+        Some(runs) => Estimate::for_run(&loaded.scenario.clone().with_crowd_runs(runs), run),
+        None => Estimate::for_run(&loaded.scenario, run),
+    };
+    estimate.within(&Budget::default(), loaded).err()
 }
 
 /// What every job of a scenario shares: the modes, frameworks and point histories integrated.
@@ -296,7 +344,7 @@ impl Shape {
     }
 }
 
-fn walker_cost(scenario: &Scenario, case: usize, shape: &Shape) -> CaseCost {
+fn walker_cost(scenario: &Scenario, case: usize, shape: &Shape, record: Record) -> CaseCost {
     let LoadCase::Pedestrian(walker) = &scenario.cases[case] else {
         unreachable!("walker cases only")
     };
@@ -311,12 +359,19 @@ fn walker_cost(scenario: &Scenario, case: usize, shape: &Shape) -> CaseCost {
     let nodes = walk.duration / shape.step + 2.0 * footfalls + 1.0;
     let samples = footfalls * (walk.gait.contact / shape.step + 1.0);
     let per_job = shape.instructions(nodes, samples) + JOB;
+    // One job's histories: the times and every point's accelerations.
+    let histories = 8.0 * nodes * (1.0 + shape.histories);
+    let (recorded, materialised) = match record {
+        Record::None => (0.0, 0.0),
+        Record::Drawn => (1.0, histories),
+        Record::All => (paths, histories),
+    };
     CaseCost {
         case,
         jobs: paths,
         instructions: paths * per_job,
-        retained: paths * (JOB_BYTES + 8.0 * nodes * (1.0 + shape.histories)),
-        working: shape.working(nodes) + FOOTFALL_BYTES * footfalls,
+        retained: paths * (JOB_BYTES + POINT_BYTES * shape.histories) + recorded * histories,
+        working: shape.working(nodes) + FOOTFALL_BYTES * footfalls + materialised,
         breakdown: format!(
             "walker `{}`: {} × {} time steps × {} × {}",
             walker.name,
@@ -368,6 +423,32 @@ fn crowd_cost(scenario: &Scenario, case: usize, shape: &Shape) -> CaseCost {
             count(densest, "pedestrian", "pedestrians"),
             thousands(agent_steps),
         ),
+    }
+}
+
+/// Cuts `cases` to what one of `shard.count` shards runs. The shards are dealt by the
+/// longest-processing-time rule ([`crate::plan::shard`]), which leaves no shard more than
+/// the mean share plus the largest job: each case is scaled by that bound's fraction of the
+/// whole (job work measured here in instructions), never above the whole.
+fn shard_share(cases: &mut [CaseCost], shard: Shard) {
+    let total: f64 = cases.iter().map(|c| c.instructions).sum();
+    let largest = (cases.iter())
+        .filter(|c| c.jobs >= 1.0)
+        .map(|c| c.instructions / c.jobs)
+        .fold(0.0, f64::max);
+    if total <= 0.0 {
+        return;
+    }
+    let fraction = ((total / shard.count as f64 + largest) / total).min(1.0);
+    for c in cases {
+        c.jobs *= fraction;
+        c.instructions *= fraction;
+        c.retained *= fraction;
+        c.breakdown = format!(
+            "{} (shard {shard}: {:.0} % of it)",
+            c.breakdown,
+            100.0 * fraction
+        );
     }
 }
 

@@ -55,6 +55,15 @@ pub struct Config {
     pub allow_large: bool,
 }
 
+impl Config {
+    /// Whether `fbs run` without `--format` writes the HTML report, which draws histories.
+    pub fn draws_html(&self) -> bool {
+        self.formats
+            .as_ref()
+            .is_some_and(|f| f.contains(&Format::Html))
+    }
+}
+
 /// The nearest `fbs.toml` in `dir` or one of its ancestors up to the project's root (give a
 /// canonical `dir` to walk past the current folder). The search stops at the first folder
 /// that is a repository's root (`.git`, `.hg`, `.jj`) or the user's home, and skips files

@@ -50,6 +50,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "syntax",
             "model",
             "load",
+            "budget",
             "config",
         ],
     ),

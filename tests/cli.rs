@@ -187,6 +187,31 @@ fn an_unusable_out_folder_is_refused_before_the_run() {
         assert!(text(&out.stderr).contains(why), "{}", text(&out.stderr));
         assert!(out.stdout.is_empty(), "nothing ran");
     }
+    // Folders that even root cannot write (the tests may run as root, for whom permission
+    // bits are no obstacle): one below a regular file, and folders of /proc, existing or not.
+    let below_a_file = file.join("reports");
+    for out in [
+        below_a_file.as_path(),
+        Path::new("/proc/self"),
+        Path::new("/proc/fbs-reports"),
+    ] {
+        let run = fbs(&[
+            "run",
+            "scenarios/simply-supported.fbs",
+            "--format",
+            "json,html",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = text(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{}: {stderr}", out.display());
+        assert!(stderr.contains("cannot write reports into"), "{stderr}");
+        assert!(
+            run.stdout.is_empty() && !stderr.contains("wrote"),
+            "nothing ran"
+        );
+    }
+    assert!(!below_a_file.exists() && !Path::new("/proc/fbs-reports").exists());
 }
 
 #[test]

@@ -56,7 +56,7 @@ impl Fixture {
 /// What `fbs check` says: the scenario after the budget, on two threads.
 fn check(text: &str) -> Result<fbs::diag::Warned<fbs::Loaded>, fbs::Failure> {
     fbs::check(Sources::in_memory("regression.fbs", text))
-        .and_then(|loaded| fbs::budget::enforce(loaded, None, 2, false))
+        .and_then(|loaded| fbs::budget::enforce(loaded, fbs::budget::Run::on(2), false))
 }
 
 /// The one error `text` gives: its code and the text under its span.
@@ -163,23 +163,63 @@ fn work_beyond_the_budget_is_refused_with_its_estimate() {
     assert_eq!(failure.diagnostics[0].code, Code::OverBudget);
     let rendered = failure.render(Style::Plain);
     assert!(rendered.contains("100,000 runs"), "{rendered}");
-    // Six sweeps of 934 offsets on a 4 km deck: each walker keeps its histories to the end.
+}
+
+/// The memory estimate of `text` run as `run` says, in bytes.
+fn estimated_bytes(text: &str, run: fbs::budget::Run) -> f64 {
+    let loaded = fbs::check(Sources::in_memory("regression.fbs", text)).expect("valid");
+    fbs::budget::Estimate::for_run(&loaded.scenario, run).bytes()
+}
+
+#[test]
+fn sweeps_and_many_points_keep_only_the_histories_that_are_drawn() {
+    use fbs::budget::Run;
+    use fbs::solve::Record;
+    const MIB: f64 = 1024.0 * 1024.0;
+    // The issue's six 1000-offset sweeps: once 0.75 MB per walker job kept to the end (abort at
+    // 3.7 GB); now each job's peaks, and one job's histories per sweep for the HTML report.
     let mut rest = String::new();
     for i in 0..6 {
         rest += &format!(
-            "pedestrian w{i} {{ mass 75 kg  speed 1.34 m/s  path offset -1.4 to 1.4 step 0.003 m }}\n"
+            "pedestrian w{i} {{ mass 75 kg  speed 1.34 m/s  path offset -1.4 to 1.4 step 0.0028 m }}\n"
         );
     }
-    let mut f = Fixture::new(rest);
-    f.rows = f.rows.replace("S2 30 ", "S2 4000 ");
-    let text = f.text();
-    let failure = check(&text).expect_err("over budget");
-    assert_eq!(
-        failure.diagnostics[0].code,
-        Code::OverBudget,
-        "{}",
-        failure.render(Style::Plain)
+    let sweeps = Fixture::new(rest).text();
+    assert!(check(&sweeps).is_ok());
+    let drawn = estimated_bytes(&sweeps, Run::on(2));
+    let all = estimated_bytes(
+        &sweeps,
+        Run {
+            record: Record::All,
+            ..Run::on(2)
+        },
     );
+    assert!(drawn < 30.0 * MIB, "{drawn}");
+    assert!(
+        all > 2.0 * 1024.0 * MIB,
+        "every history of 6,006 jobs: {all}"
+    );
+    // 203 response points on a 4 km deck: one walker, whose 609 point histories of 600,000
+    // steps the HTML report would draw (2.7 GiB, refused); the other reports need none of them.
+    let points: Vec<String> = (0..203)
+        .map(|i| format!("point p{i} {:.3} m", -1.4 + 0.014 * i as f64))
+        .collect();
+    let mut f = Fixture::walker("mass 75 kg  speed 1.34 m/s  path centreline");
+    f.rows = f.rows.replace("S2 30 ", "S2 4000 ");
+    let many = f.text().replace(
+        "response at S1 points A, G, C",
+        &format!("response at S1 points A, G, C, {}", points.join(", ")),
+    );
+    let many = many.replace("S1 15 ", "S1 2000 ");
+    let plain = estimated_bytes(&many, Run::for_report(2, false));
+    let html = estimated_bytes(&many, Run::for_report(2, true));
+    assert!(plain < 200.0 * MIB, "{plain}");
+    assert!(html > 2.0 * 1024.0 * MIB, "{html}");
+    let loaded = fbs::check(Sources::in_memory("many.fbs", many.as_str())).expect("valid");
+    assert!(fbs::budget::enforce(loaded, Run::for_report(2, false), false).is_ok());
+    let loaded = fbs::check(Sources::in_memory("many.fbs", many.as_str())).expect("valid");
+    let failure = fbs::budget::enforce(loaded, Run::for_report(2, true), false).expect_err("html");
+    assert_eq!(failure.diagnostics[0].code, Code::OverBudget);
 }
 
 #[test]
@@ -189,8 +229,15 @@ fn the_budget_is_lifted_on_request() {
          mass lognormal(73.85 kg, 15.68 kg)\n duration 600 s",
     );
     let loaded = fbs::check(Sources::in_memory("r.fbs", f.text())).expect("valid");
-    let loaded = fbs::budget::enforce(loaded, None, 2, true).expect("allowed");
-    let cut = fbs::budget::enforce(loaded, Some(20), 2, false);
+    let loaded = fbs::budget::enforce(loaded, fbs::budget::Run::on(2), true).expect("allowed");
+    let cut = fbs::budget::enforce(
+        loaded,
+        fbs::budget::Run {
+            runs: Some(20),
+            ..fbs::budget::Run::on(2)
+        },
+        false,
+    );
     assert!(cut.is_ok(), "20 runs per density fit the budget");
 }
 

@@ -327,9 +327,70 @@ fn an_interrupted_run_writes_no_report() {
     let out = child.wait_with_output().unwrap();
     let waited = interrupted.elapsed();
     assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
-    assert!(waited.as_secs_f64() < 5.0, "exited {waited:?} after Ctrl-C");
+    // Measured 0.03–0.13 s in a debug build on two cores shared with five other builds; the
+    // bound leaves a factor of fifteen for a slower CI machine (the issue asks for one second).
+    assert!(waited.as_secs_f64() < 2.0, "exited {waited:?} after Ctrl-C");
     assert!(text(&out.stderr).contains("interrupted; no report was written"));
     assert!(files_in(out_dir.path()).is_empty());
+}
+
+/// Issue 15: two runs writing report sets of the same name into one folder at once leave one
+/// whole set, never some files of each: each holds the folder's lock while it writes.
+#[test]
+fn concurrent_runs_into_one_folder_do_not_mix_their_report_sets() {
+    let shared = tempfile::tempdir().unwrap();
+    let bridge = |name: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let text = SIMPLE.replacen("footbridge \"", &format!("footbridge \"{name} "), 1);
+        assert!(text.contains(name));
+        std::fs::write(dir.path().join("bridge.fbs"), text).unwrap();
+        dir
+    };
+    let (alpha, beta) = (bridge("Alpha"), bridge("Beta"));
+    for round in 0..4 {
+        let children: Vec<_> = [&alpha, &beta]
+            .into_iter()
+            .map(|dir| {
+                Command::new(env!("CARGO_BIN_EXE_fbs"))
+                    .args([
+                        "run",
+                        "bridge.fbs",
+                        "--format",
+                        "text,json,markdown,html",
+                        "--out",
+                    ])
+                    .arg(shared.path())
+                    .current_dir(dir.path())
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for child in children {
+            let out = child.wait_with_output().unwrap();
+            assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        }
+        let files = files_in(shared.path());
+        assert_eq!(
+            files,
+            ["bridge.html", "bridge.json", "bridge.md", "bridge.txt"],
+            "round {round}"
+        );
+        let whose = |file: &String| {
+            let body = std::fs::read_to_string(shared.path().join(file)).unwrap();
+            match (body.contains("Alpha"), body.contains("Beta")) {
+                (true, false) => "Alpha",
+                (false, true) => "Beta",
+                _ => panic!("{file} names both bridges or neither"),
+            }
+        };
+        let owners: Vec<&str> = files.iter().map(whose).collect();
+        assert!(
+            owners.iter().all(|o| *o == owners[0]),
+            "round {round}: a mixed set {files:?} {owners:?}"
+        );
+    }
 }
 
 #[test]

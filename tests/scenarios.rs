@@ -17,7 +17,7 @@ fn settings() -> insta::Settings {
 /// What `fbs check` does: load, then hold the estimate to the work budget (on two threads, so
 /// that the memory estimate does not depend on the machine).
 fn check(path: &Path) -> Result<fbs::diag::Warned<fbs::Loaded>, fbs::Failure> {
-    fbs::load(path).and_then(|loaded| fbs::budget::enforce(loaded, None, 2, false))
+    fbs::load(path).and_then(|loaded| fbs::budget::enforce(loaded, fbs::budget::Run::on(2), false))
 }
 
 /// The path as a user would type it from the repository root, so snapshots hold no machine paths.

@@ -283,6 +283,11 @@ pub fn report(failure: &Failure) {
     let _ = write!(err, "{}", failure.render(style()));
 }
 
+/// How `fbs check` estimates the run it checks: `fbs run`'s, with the formats of fbs.toml.
+fn check_run(config: &crate::config::Config) -> crate::budget::Run {
+    crate::budget::Run::for_report(default_threads(), config.draws_html())
+}
+
 fn check(args: &CheckArgs) -> Exit {
     let mut exit = Exit::Ok;
     let mut out = std::io::stdout().lock();
@@ -291,7 +296,7 @@ fn check(args: &CheckArgs) -> Exit {
             let config = crate::config::for_scenario(path)?;
             let allow = args.allow_large || config.allow_large;
             Ok((
-                crate::budget::enforce(loaded, None, default_threads(), allow)?,
+                crate::budget::enforce(loaded, check_run(&config), allow)?,
                 config,
             ))
         }) {

@@ -18,7 +18,7 @@ use crate::diag::Warned;
 use crate::plan::Shard;
 use crate::report::{self as reports, Format, Report};
 use crate::shard::{self as shards, Study};
-use crate::solve::{Control, Progress, SolveError};
+use crate::solve::{Control, Progress, Record, SolveError};
 use crate::{Loaded, budget, pipeline};
 
 #[derive(Debug, Args)]
@@ -119,7 +119,7 @@ pub fn run(args: &RunArgs) -> Exit {
             return Exit::Invalid;
         }
     };
-    let Some(planned) = prepare(args, &cli_layer) else {
+    let Some(planned) = prepare(args, &cli_layer, shard) else {
         return Exit::Invalid;
     };
     // Without a handler (another one is installed), Ctrl-C still kills the process before
@@ -149,6 +149,7 @@ pub fn run(args: &RunArgs) -> Exit {
         let control = Control {
             progress: Some(&tick),
             cancel: Some(&INTERRUPTED),
+            record: record(&p.formats, shard.is_some()),
         };
         let options = pipeline::Options {
             max_runs: args.runs.map(NonZeroU32::get),
@@ -292,9 +293,19 @@ fn cli_layer(args: &RunArgs) -> Option<Layer> {
     })
 }
 
+/// The acceleration histories a run keeps: those the HTML report draws when it is written
+/// here or, for a shard, may be written by `fbs merge`; none for the other formats.
+fn record(formats: &[Format], sharded: bool) -> Record {
+    if sharded || formats.contains(&Format::Html) {
+        Record::Drawn
+    } else {
+        Record::None
+    }
+}
+
 /// Loads every scenario and its `fbs.toml`, reporting every failure; `None` if any failed,
 /// so that nothing runs and nothing is written.
-fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
+fn prepare(args: &RunArgs, cli_layer: &Layer, shard: Option<Shard>) -> Option<Vec<Planned>> {
     let mut planned = Vec::new();
     let mut failed = false;
     for path in &args.files {
@@ -306,12 +317,18 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
             failed = true;
             continue;
         }
-        let loaded = match budget::enforce(
-            loaded,
-            args.runs.map(NonZeroU32::get),
-            args.threads.map_or_else(default_threads, NonZeroUsize::get),
-            args.allow_large || config.allow_large,
-        ) {
+        let formats = if !args.format.is_empty() {
+            dedup(&args.format)
+        } else {
+            config.formats.clone().unwrap_or_else(|| vec![Format::Text])
+        };
+        let run = budget::Run {
+            runs: args.runs.map(NonZeroU32::get),
+            threads: args.threads.map_or_else(default_threads, NonZeroUsize::get),
+            record: record(&formats, shard.is_some()),
+            shard,
+        };
+        let loaded = match budget::enforce(loaded, run, args.allow_large || config.allow_large) {
             Ok(loaded) => loaded,
             Err(failure) => {
                 report(&failure);
@@ -327,11 +344,6 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
             pipeline::scenario_layer(&loaded.scenario.rules),
             cli_layer.clone(),
         ];
-        let formats = if !args.format.is_empty() {
-            dedup(&args.format)
-        } else {
-            config.formats.clone().unwrap_or_else(|| vec![Format::Text])
-        };
         let out = args.out.clone().or(config.out);
         planned.push(Planned {
             loaded,

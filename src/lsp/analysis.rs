@@ -19,7 +19,7 @@ use crate::diag::{Code, Diagnostic, Severity, Warned};
 use crate::model::{self, Checked, Scenario};
 use crate::source::{ImportError, MAX_FILE_SIZE, SourceId, Sources, Span};
 use crate::syntax::ast::{self, ItemKind, Name};
-use crate::{Failure, Loaded, config, syntax};
+use crate::{Failure, Loaded, budget, config, syntax};
 
 /// What the server knows about one version of a document.
 #[derive(Debug)]
@@ -106,15 +106,17 @@ pub fn analyse(snapshot: Snapshot) -> Analysis {
         .and_then(|p| Sources::on_disk(p, text.to_owned()).ok())
         .unwrap_or_else(|| Sources::in_memory(name, text));
     let mut errors = match crate::check(sources) {
-        Ok(Warned {
-            output:
-                Loaded {
-                    sources,
-                    file,
-                    scenario,
-                },
-            warnings,
-        }) => {
+        Ok(checked) => {
+            let over_budget = over_budget(&checked, snapshot.path.as_deref());
+            let Warned {
+                output:
+                    Loaded {
+                        sources,
+                        file,
+                        scenario,
+                    },
+                warnings,
+            } = checked;
             analysis.file = Some(file);
             analysis.parsed = true;
             analysis.scenario = Some(scenario);
@@ -124,6 +126,7 @@ pub fn analyse(snapshot: Snapshot) -> Analysis {
             warnings
                 .into_iter()
                 .filter(|w| w.severity == Severity::Warning)
+                .chain(over_budget)
                 .collect()
         }
         Err(Failure {
@@ -152,6 +155,23 @@ pub fn analyse(snapshot: Snapshot) -> Analysis {
     analysis.watched = watched(&analysis);
     analysis.diagnostics = publish(&analysis, &errors);
     analysis
+}
+
+/// The E180 error `fbs run` would give before running (its estimate, not a run), on this
+/// machine's threads with the formats of the scenario's `fbs.toml`; none when that file lifts
+/// the budget.
+fn over_budget(checked: &Warned<Loaded>, path: Option<&Path>) -> Option<Diagnostic> {
+    let config = path
+        .and_then(|p| config::for_scenario(p).ok())
+        .unwrap_or_default();
+    if config.allow_large {
+        return None;
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    budget::over_budget(
+        checked,
+        budget::Run::for_report(threads, config.draws_html()),
+    )
 }
 
 impl Analysis {

@@ -340,7 +340,9 @@ fn case(scenario: &Scenario, result: JobResult) -> CaseReport {
                 .iter()
                 .map(|r| method(scenario, r, |m| m.map(|m| m.map(round))))
                 .collect(),
-            histories: histories(scenario, w.histories),
+            histories: w
+                .histories
+                .map_or_else(Vec::new, |h| histories(scenario, h)),
             profiles: profiles(scenario, w.profiles),
             interaction: interaction(scenario.cases[w.case].interaction()),
             attached: w.attached.as_ref().map(|a| {

@@ -836,8 +836,20 @@ fn walker_groups(report: &Report) -> Vec<(String, Vec<&WalkerReport>)> {
     groups
 }
 
-/// The sweep offset whose largest peak acceleration over methods and points is largest.
+/// The sweep offset whose largest peak acceleration over methods and points is largest: of
+/// those whose histories the run kept (`solve::Record::Drawn` keeps the governing path's
+/// alone, picked from the unrounded peaks), else of all.
 fn worst<'a>(walkers: &[&'a WalkerReport]) -> &'a WalkerReport {
+    let recorded: Vec<&WalkerReport> = (walkers.iter().copied())
+        .filter(|w| !w.histories.is_empty())
+        .collect();
+    if !recorded.is_empty() && recorded.len() < walkers.len() {
+        return largest_peak(&recorded);
+    }
+    largest_peak(walkers)
+}
+
+fn largest_peak<'a>(walkers: &[&'a WalkerReport]) -> &'a WalkerReport {
     let largest = |w: &WalkerReport| {
         w.results
             .iter()

@@ -83,11 +83,35 @@ pub struct Progress {
 }
 
 /// What a long run reports and obeys: `progress` after each finished job (from any thread),
-/// and `cancel`, checked before each job starts.
+/// `cancel`, checked before each job starts and inside every job's loops, and which
+/// acceleration histories to `record`.
 #[derive(Clone, Copy, Default)]
 pub struct Control<'a> {
     pub progress: Option<&'a (dyn Fn(Progress) + Sync)>,
     pub cancel: Option<&'a AtomicBool>,
+    pub record: Record,
+}
+
+/// Which acceleration histories a run keeps in its results ([`WalkerResult::histories`]).
+///
+/// Every metric, check and table is computed from the job's own modal responses while the
+/// job runs, whatever is recorded: recording changes no number, only what memory holds until
+/// the report is written. A point's history is as long as the crossing (a 4 km deck at 5 ms:
+/// 640,000 samples, 5 MB), so sweeps of hundreds of paths or hundreds of points keep only
+/// what is drawn.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Record {
+    /// None: the text, JSON and Markdown reports and the checks need only the metrics.
+    None,
+    /// What the HTML report draws: of each pedestrian case, every point's history of its
+    /// job with the largest peak acceleration (the only job of a single walker, the
+    /// governing path of a sweep). The other jobs of a sweep drop theirs as they finish, so
+    /// a run holds one job's histories per case and per running thread.
+    #[default]
+    Drawn,
+    /// Every point's history of every walker job, for a caller that writes them all out
+    /// (`fbs run --export`); memory then grows with jobs × points × steps.
+    All,
 }
 
 /// Executes `jobs` in parallel (rayon) and returns their results in job order, which are
@@ -130,18 +154,39 @@ pub fn outputs(
     let total = work.iter().sum();
     // Jobs and work finished so far, updated together.
     let finished = Mutex::new((0, 0.0));
-    let outputs: Vec<Result<JobOutput, SolveError>> = jobs
+    let drawn = Mutex::new(Drawn::new(scenario.cases.len()));
+    let mut outputs: Vec<Result<JobOutput, SolveError>> = jobs
         .par_iter()
+        .enumerate()
         .zip(&work)
-        .map(|(job, &cost)| {
+        .map(|((index, job), &cost)| {
             if cancelled() {
                 return Err(SolveError::Cancelled);
             }
-            let out = run_job_with(scenario, job, control.cancel);
+            let out = match job {
+                Job::Walker(walker) => {
+                    run_walker_recording(scenario, walker, control.cancel, |peak| {
+                        match control.record {
+                            Record::None => Keep::No,
+                            Record::All => Keep::Yes,
+                            Record::Drawn => lock(&drawn).offer(walker.case, peak, index),
+                        }
+                    })
+                    .map(|(mut result, kept)| {
+                        match (control.record, kept) {
+                            (Record::Drawn, Some(histories)) => {
+                                let peak = peak_of(&result);
+                                lock(&drawn).hold(walker.case, peak, index, histories);
+                            }
+                            (_, kept) => result.histories = kept,
+                        }
+                        JobOutput::Walker(result)
+                    })
+                }
+                Job::Crowd(_) => run_job_with(scenario, job, control.cancel),
+            };
             if let Some(progress) = control.progress {
-                let mut f = finished
-                    .lock()
-                    .unwrap_or_else(|poisoned| poisoned.into_inner());
+                let mut f = lock(&finished);
                 *f = (f.0 + 1, f.1 + cost);
                 progress(Progress {
                     done: f.0,
@@ -156,7 +201,133 @@ pub fn outputs(
     if cancelled() {
         return Err(SolveError::Cancelled);
     }
+    let drawn = drawn.into_inner().unwrap_or_else(|p| p.into_inner());
+    for (index, histories) in drawn
+        .held
+        .into_iter()
+        .flatten()
+        .map(|h| (h.job, h.histories))
+    {
+        if let Ok(JobOutput::Walker(w)) = &mut outputs[index] {
+            w.histories = Some(histories);
+        }
+    }
     outputs.into_iter().collect()
+}
+
+/// A mutex's contents, also after a panic elsewhere (the data are counters and histories).
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Whether a finished walker job materialises its points' histories.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Keep {
+    Yes,
+    No,
+}
+
+/// The largest peak acceleration of a walker job over every method and point: what picks
+/// the path of a sweep that the HTML report draws (`report::html`'s governing path).
+pub fn peak_of(result: &WalkerResult) -> f64 {
+    peak_of_analysed(&result.analysed)
+}
+
+fn peak_of_analysed(analysed: &results::Analysed) -> f64 {
+    (analysed.results.iter())
+        .flat_map(|r| r.points.iter().filter_map(|p| p.metrics))
+        .map(|m| m.peak_accel)
+        .fold(0.0, f64::max)
+}
+
+/// [`Record::Drawn`] while jobs finish in any order: per pedestrian case, the histories of
+/// the job with the largest (peak, job index) so far, so that the pick is the same on any
+/// number of threads — the last of equal peaks in job order, as the report picks it.
+struct Drawn {
+    held: Vec<Option<Held>>,
+}
+
+struct Held {
+    peak: f64,
+    job: usize,
+    histories: results::Histories,
+}
+
+impl Drawn {
+    fn new(cases: usize) -> Drawn {
+        Drawn {
+            held: (0..cases).map(|_| None).collect(),
+        }
+    }
+
+    fn beats(&self, case: usize, peak: f64, job: usize) -> bool {
+        self.held[case].as_ref().is_none_or(|h| {
+            (peak, job)
+                .partial_cmp(&(h.peak, h.job))
+                .is_some_and(|o| o.is_gt())
+        })
+    }
+
+    /// Whether a job of `case` with this peak would be drawn, as far as is known yet.
+    fn offer(&self, case: usize, peak: f64, job: usize) -> Keep {
+        if self.beats(case, peak, job) {
+            Keep::Yes
+        } else {
+            Keep::No
+        }
+    }
+
+    /// Keeps `histories` if the job still beats the one held (another may have won since).
+    fn hold(&mut self, case: usize, peak: f64, job: usize, histories: results::Histories) {
+        if self.beats(case, peak, job) {
+            self.held[case] = Some(Held {
+                peak,
+                job,
+                histories,
+            });
+        }
+    }
+}
+
+/// Of the walker outputs that carry histories, keeps per pedestrian case only those of the
+/// job that [`Record::Drawn`] would keep, unless every job of the case carries them
+/// ([`Record::All`]): shards each keep their own governing path, and the merge keeps the
+/// study's.
+fn keep_drawn(outputs: &mut [JobOutput]) {
+    // Per case: (jobs, jobs with histories, the best of them as (peak, index)).
+    let mut cases: Vec<(usize, usize, usize, f64, usize)> = Vec::new();
+    for (index, output) in outputs.iter().enumerate() {
+        let JobOutput::Walker(w) = output else {
+            continue;
+        };
+        let at = match cases.iter().position(|c| c.0 == w.case) {
+            Some(at) => at,
+            None => {
+                cases.push((w.case, 0, 0, f64::NEG_INFINITY, usize::MAX));
+                cases.len() - 1
+            }
+        };
+        let c = &mut cases[at];
+        c.1 += 1;
+        if w.histories.is_some() {
+            c.2 += 1;
+            let peak = peak_of(w);
+            if peak >= c.3 {
+                (c.3, c.4) = (peak, index);
+            }
+        }
+    }
+    for (index, output) in outputs.iter_mut().enumerate() {
+        if let JobOutput::Walker(w) = output
+            && let Some(&(_, jobs, carrying, _, best)) = cases.iter().find(|c| c.0 == w.case)
+            && carrying < jobs
+            && index != best
+        {
+            w.histories = None;
+        }
+    }
 }
 
 /// Executes one job.
@@ -171,7 +342,7 @@ pub fn run_job_with(
     cancel: Option<&AtomicBool>,
 ) -> Result<JobOutput, SolveError> {
     match job {
-        Job::Walker(job) => run_walker(scenario, job).map(JobOutput::Walker),
+        Job::Walker(job) => run_walker(scenario, job, cancel).map(JobOutput::Walker),
         Job::Crowd(job) => crowd_study::run(scenario, job, &crowd::SfmParams::default(), cancel)
             .map(JobOutput::CrowdRun),
     }
@@ -180,7 +351,8 @@ pub fn run_job_with(
 /// Merges job outputs, in job order (possibly gathered from several machines), into results:
 /// walkers as they are, and the realisations of each crowd case, which are consecutive, into
 /// its statistics.
-pub fn merge(scenario: &Scenario, outputs: Vec<JobOutput>) -> Vec<JobResult> {
+pub fn merge(scenario: &Scenario, mut outputs: Vec<JobOutput>) -> Vec<JobResult> {
+    keep_drawn(&mut outputs);
     let mut results = Vec::new();
     let mut runs: Vec<CrowdRun> = Vec::new();
     let flush = |runs: &mut Vec<CrowdRun>, results: &mut Vec<JobResult>| {
@@ -207,7 +379,25 @@ pub fn merge(scenario: &Scenario, outputs: Vec<JobOutput>) -> Vec<JobResult> {
     results
 }
 
-fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, SolveError> {
+fn run_walker(
+    scenario: &Scenario,
+    job: &WalkerJob,
+    cancel: Option<&AtomicBool>,
+) -> Result<WalkerResult, SolveError> {
+    run_walker_recording(scenario, job, cancel, |_| Keep::Yes).map(|(mut result, histories)| {
+        result.histories = histories;
+        result
+    })
+}
+
+/// A walker job's result without histories, and its points' histories if `keep`, asked
+/// with the job's largest peak once the metrics are known, says so.
+fn run_walker_recording(
+    scenario: &Scenario,
+    job: &WalkerJob,
+    cancel: Option<&AtomicBool>,
+    keep: impl FnOnce(f64) -> Keep,
+) -> Result<(WalkerResult, Option<results::Histories>), SolveError> {
     let LoadCase::Pedestrian(walker) = &scenario.cases[job.case] else {
         unreachable!("the planner makes walker jobs of pedestrian cases only")
     };
@@ -228,15 +418,21 @@ fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, Solv
         footfalls: &walk.footfalls,
         with: attachments.walker_grid(&walk.footfalls, walk.duration, step),
         without: TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, step),
+        cancel,
     };
     let (solved, attached) =
         attached::jobs::with_and_without(scenario, excitation, arm, &attachments).map_err(|e| {
-            SolveError::Case {
-                case: walker.name.clone(),
-                source: Box::new(e),
+            match e {
+                SolveError::Cancelled => e,
+                e => SolveError::Case {
+                    case: walker.name.clone(),
+                    source: Box::new(e),
+                },
             }
         })?;
-    Ok(WalkerResult {
+    let histories =
+        (keep(peak_of_analysed(&solved.analysed)) == Keep::Yes).then(|| solved.histories());
+    let result = WalkerResult {
         case: job.case,
         name: walker.name.clone(),
         offset: job.offset,
@@ -248,9 +444,10 @@ fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, Solv
         dlf: walk.gait.dlf,
         footfalls: walk.footfalls.len(),
         duration: walk.duration,
-        histories: solved.histories(),
+        histories: None,
         profiles: solved.profiles(deck, &scenario.modes, &scenario.analysis),
         analysed: solved.analysed,
         attached: attached.map(Box::new),
-    })
+    };
+    Ok((result, histories))
 }

@@ -64,8 +64,10 @@ pub struct WalkerResult {
     /// Record length, s.
     pub duration: f64,
     pub analysed: Analysed,
-    /// The acceleration history at every point of every method.
-    pub histories: Histories,
+    /// The acceleration history at every point of every method, when the run recorded this
+    /// job's (see [`crate::solve::Record`]): the metrics are the same either way.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub histories: Option<Histories>,
     /// The peak acceleration across each response section, from edge A to edge C.
     pub profiles: Vec<Profile>,
     /// With dampers or the walker's body on the deck: the same crossing without them, and

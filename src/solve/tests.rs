@@ -592,7 +592,11 @@ fn several_modes_superpose_in_time() {
         analysis(7, &POINTS, 0.005),
     );
     let r = &walker_results(&s)[0];
-    let mut histories = r.histories.points.iter();
+    let recorded = r
+        .histories
+        .as_ref()
+        .expect("a single walker's histories are drawn");
+    let mut histories = recorded.points.iter();
     for result in &r.analysed.results {
         for point in &result.points {
             let history = &histories.next().expect("one history per point").accel;
@@ -662,6 +666,85 @@ fn a_sweep_is_one_job_per_offset_and_results_do_not_depend_on_threads() {
         .map(|w| metrics_of(w, Method::Coupled, "C").peak_accel)
         .collect();
     assert!(at_c.windows(2).all(|p| p[1] > p[0]), "{at_c:?}");
+}
+
+#[test]
+fn recording_histories_changes_no_number_and_a_sweep_keeps_only_its_governing_path() {
+    let (deck, mode) = span(0.1);
+    let sweep = walker(
+        &deck,
+        "sweep",
+        65.0,
+        1.34,
+        Path::Sweep(vec![-1.5, -0.5, 0.5, 1.5, 0.0]),
+    );
+    let single = walker(&deck, "single", 65.0, 1.34, Path::Offset(0.3));
+    let s = scenario(
+        deck,
+        vec![mode],
+        vec![sweep, single],
+        analysis(10, &POINTS, 0.005),
+    );
+    let jobs = plan(&s);
+    let with = |record: Record, threads: usize| -> Vec<WalkerResult> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let control = Control {
+            record,
+            ..Control::default()
+        };
+        let outputs = pool.install(|| outputs(&s, &jobs, control)).unwrap();
+        (outputs.into_iter())
+            .map(|o| match o {
+                JobOutput::Walker(w) => w,
+                JobOutput::CrowdRun(_) => unreachable!("walkers only"),
+            })
+            .collect()
+    };
+    let all = with(Record::All, 2);
+    let drawn = with(Record::Drawn, 2);
+    let none = with(Record::None, 1);
+    assert!(all.iter().all(|w| w.histories.is_some()));
+    assert!(none.iter().all(|w| w.histories.is_none()));
+    // The metrics do not depend on what is recorded.
+    let numbers = |results: &[WalkerResult]| -> Vec<String> {
+        (results.iter())
+            .map(|w| serde_json::to_string(&(&w.analysed, &w.profiles)).unwrap())
+            .collect()
+    };
+    assert_eq!(numbers(&all), numbers(&none));
+    assert_eq!(numbers(&drawn), numbers(&none));
+    // Drawn: the single walker, and of the sweep the path at +1.5 m (most eccentric towards C).
+    let kept: Vec<Option<f64>> = (drawn.iter())
+        .filter(|w| w.histories.is_some())
+        .map(|w| w.offset)
+        .collect();
+    assert_eq!(kept, vec![Some(1.5), None]);
+    assert_eq!(drawn[3].histories, all[3].histories);
+    let governing = peak_of(&drawn[3]);
+    assert!(drawn[..5].iter().all(|w| peak_of(w) <= governing));
+    // The same pick on one thread, and when a merge of shards (each keeping its own
+    // governing path) reduces it.
+    assert_eq!(with(Record::Drawn, 1), drawn);
+    let merged_all = merge(&s, all.into_iter().map(JobOutput::Walker).collect());
+    let recorded = |r: &[JobResult]| {
+        (r.iter())
+            .filter(|r| matches!(r, JobResult::Walker(w) if w.histories.is_some()))
+            .count()
+    };
+    assert_eq!(
+        recorded(&merged_all),
+        6,
+        "every history is kept when all were recorded"
+    );
+    let merged_drawn = merge(&s, drawn.into_iter().map(JobOutput::Walker).collect());
+    assert_eq!(recorded(&merged_drawn), 2);
+    let mut shards = with(Record::All, 1);
+    shards[0].histories = None;
+    let reduced = merge(&s, shards.into_iter().map(JobOutput::Walker).collect());
+    assert_eq!(reduced, merged_drawn);
 }
 
 #[test]

@@ -17,6 +17,8 @@
 //! Without bodies steps 2–3 vanish and the integration is exact. Without anything attached
 //! the modes are integrated by [`crate::solve::sdof`] itself, bit for bit as today.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -66,34 +68,38 @@ pub struct MovingPeaks {
 /// scenario mode, per unit modal mass, one value per node of `grid`; `None` for modes the
 /// framework does not see), from rest. Returns one response per scenario mode (`None` where
 /// the framework does not see it) and the oscillators' responses, one per fixed oscillator the
-/// system was built from and one per body, in their orders.
+/// system was built from and one per body, in their orders. `cancel`, checked at every step
+/// with bodies on the deck (a crowd's are the slowest steps of fbs), stops it with
+/// [`SolveError::Cancelled`].
 pub fn integrate(
     system: &System,
     moving: &[Moving],
     forces: Vec<Option<Vec<f64>>>,
     grid: &TimeGrid,
+    cancel: Option<&AtomicBool>,
 ) -> Result<(Vec<Option<ModalResponse>>, Oscillators), SolveError> {
     let all = moving;
     let moving: Vec<&Moving> = all.iter().filter(|m| m.body.mass > 0.0).collect();
     let (modal, fixed, peaks, occupants) = if system.fixed.is_empty() && moving.is_empty() {
         let modal = alone(system, forces, grid);
-        (modal, Vec::new(), Vec::new(), Vec::new())
+        Some((modal, Vec::new(), Vec::new(), Vec::new()))
     } else {
         // Fixed-size states for the usual sizes, so that the loops over them unroll.
         macro_rules! sized {
             ($($s:literal)*) => {
                 match system.size() {
-                    $($s => Stepper::<[f64; $s]>::new(system, &moving, forces, grid)
+                    $($s => Stepper::<[f64; $s]>::new(system, &moving, forces, grid, cancel)
                         .run(|kernel, histories, forces, first, steps| {
                             kernel.advance(histories, forces, first, steps)
                         }),)*
-                    _ => Stepper::<Vec<f64>>::new(system, &moving, forces, grid)
+                    _ => Stepper::<Vec<f64>>::new(system, &moving, forces, grid, cancel)
                         .run(advance_any),
                 }
             };
         }
         sized!(2 4 6 8 10 12 14 16)
-    };
+    }
+    .ok_or(SolveError::Cancelled)?;
     for (k, response) in modal.iter().enumerate() {
         if !response.is_finite() {
             return Err(SolveError::NonFinite {
@@ -173,6 +179,7 @@ struct Stepper<'a, X> {
     /// Kernels per distinct step length (as bits).
     kernels: Vec<(u64, Kernel<X>)>,
     bodies: Bodies<'a>,
+    cancel: Option<&'a AtomicBool>,
 }
 
 impl<'a, X: Vector> Stepper<'a, X> {
@@ -181,6 +188,7 @@ impl<'a, X: Vector> Stepper<'a, X> {
         moving: &'a [&'a Moving],
         mut forces: Vec<Option<Vec<f64>>>,
         grid: &'a TimeGrid,
+        cancel: Option<&'a AtomicBool>,
     ) -> Self {
         let forces = (system.included.iter())
             .map(|&j| {
@@ -199,10 +207,15 @@ impl<'a, X: Vector> Stepper<'a, X> {
             accel: system.accelerations(),
             kernels: Vec::new(),
             bodies: Bodies::new(system, moving),
+            cancel,
         }
     }
 
-    fn run(mut self, advance: impl Fn(&Kernel<X>, Histories, &[Vec<f64>], usize, usize)) -> Run {
+    /// The integration, or `None` once `cancel` is set.
+    fn run(
+        mut self,
+        advance: impl Fn(&Kernel<X>, Histories, &[Vec<f64>], usize, usize),
+    ) -> Option<Run> {
         let system = self.system;
         let (m, s) = (system.m(), system.size());
         let times = &self.grid.times;
@@ -240,6 +253,9 @@ impl<'a, X: Vector> Stepper<'a, X> {
             }
             self.bodies.prepare(run.h);
             for n in run.first..run.first + run.steps {
+                if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return None;
+                }
                 let mut next = kernel.base(&x, &g);
                 for (g1, force) in g1.iter_mut().zip(forces) {
                     *g1 = force[n + 1];
@@ -266,7 +282,7 @@ impl<'a, X: Vector> Stepper<'a, X> {
         }
         let occupants = self.bodies.occupants(times);
         let (modal, fixed) = record(system, states, accelerations, times);
-        (modal, fixed, self.bodies.peaks, occupants)
+        Some((modal, fixed, self.bodies.peaks, occupants))
     }
 }
 

@@ -2,6 +2,8 @@
 //! case asks for `interaction`, its walkers' bodies. Each such job runs twice, with and
 //! without them, so the report can put the two side by side.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use super::human::WalkingHuman;
 use super::{Attachments, Fixed, Framework, Moving, Place, SpringMass, Track, TrackPoint};
 use super::{System, analyse, dominant};
@@ -33,12 +35,14 @@ pub fn dampers(scenario: &Scenario) -> Vec<Fixed> {
 }
 
 /// One excitation: the footfalls from `start`, the grid with the attachments (whose nodes
-/// may include the bodies' exits) and the grid without.
+/// may include the bodies' exits) and the grid without; `cancel` stops the integration with
+/// walkers' bodies on the deck at its next step.
 pub struct Excitation<'a> {
     pub start: Start,
     pub footfalls: &'a [Footfall],
     pub with: TimeGrid,
     pub without: TimeGrid,
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// The frameworks' results with `attachments` on the deck, and, when anything of mass is
@@ -63,6 +67,9 @@ pub fn with_and_without(
     if !attachments.any() {
         return Ok((bare, None));
     }
+    if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+        return Err(SolveError::Cancelled);
+    }
     let out = analyse(
         excitation.start,
         deck,
@@ -72,6 +79,7 @@ pub fn with_and_without(
         excitation.with,
         &arm,
         attachments,
+        excitation.cancel,
     )?;
     let mut result = AttachedResult {
         without: bare.analysed.results,

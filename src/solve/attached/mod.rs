@@ -90,6 +90,8 @@ pub mod tuning;
 #[cfg(test)]
 mod tests;
 
+use std::sync::atomic::AtomicBool;
+
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -254,6 +256,7 @@ pub fn analyse(
     grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
     attachments: &Attachments,
+    cancel: Option<&AtomicBool>,
 ) -> Result<AttachedAnalysis, SolveError> {
     if !attachments.any() {
         return Ok(AttachedAnalysis {
@@ -280,7 +283,8 @@ pub fn analyse(
             return Ok((vec![None; modes.len()], None));
         }
         let system = System::new(framework, deck, modes, &attachments.fixed);
-        let (responses, oscillators) = integrate(&system, &attachments.moving, forces, &grid)?;
+        let (responses, oscillators) =
+            integrate(&system, &attachments.moving, forces, &grid, cancel)?;
         Ok::<_, SolveError>((responses, Some(oscillators)))
     };
     let (bending, bending_osc) = run(Framework::Bending, forces.bending, which.bending)?;

@@ -87,7 +87,8 @@ fn respond(
     force: impl Fn(f64) -> f64,
 ) -> (ModalResponse, Oscillators) {
     let f = modal_force(system, at, grid, force);
-    let (mut modes, osc) = integrate(system, &attachments.moving, vec![Some(f)], grid).unwrap();
+    let (mut modes, osc) =
+        integrate(system, &attachments.moving, vec![Some(f)], grid, None).unwrap();
     (modes.remove(0).unwrap(), osc)
 }
 
@@ -780,6 +781,7 @@ impl Crossing {
             self.grid(attachments),
             |_| 2.2,
             attachments,
+            None,
         )
         .unwrap()
     }

@@ -153,11 +153,13 @@ pub fn run(
         footfalls: &realisation.footfalls,
         with: grid.clone(),
         without: grid,
+        cancel,
     };
     let (solved, attached) =
         match jobs::with_and_without(scenario, excitation, centreline, &attachments) {
             Ok(pair) => pair,
             Err(error @ SolveError::NonFinite { .. }) => return Ok(diverged(error.to_string())),
+            Err(SolveError::Cancelled) => return Err(SolveError::Cancelled),
             Err(error) => return Err(in_case(error)),
         };
     Ok(CrowdRun {
@@ -524,14 +526,14 @@ mod tests {
         };
         let control = Control {
             progress: Some(&progress),
-            cancel: None,
+            ..Control::default()
         };
         run_with(&s, &jobs, control).unwrap();
         assert_eq!(seen.load(Ordering::Relaxed), 4);
         let cancel = AtomicBool::new(true);
         let control = Control {
-            progress: None,
             cancel: Some(&cancel),
+            ..Control::default()
         };
         assert_eq!(run_with(&s, &jobs, control), Err(SolveError::Cancelled));
     }
