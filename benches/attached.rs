@@ -139,6 +139,7 @@ fn crowd_structure(c: &mut Criterion) {
                 grid(),
                 centreline,
                 &attachments,
+                None,
             )
             .expect("solves")
         })
@@ -158,7 +159,7 @@ fn per_body_step(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| {
                 let forces = vec![Some(vec![0.0; grid.len()])];
-                attached::integrate(&system, &moving, forces, &grid).expect("solves")
+                attached::integrate(&system, &moving, forces, &grid, None).expect("solves")
             })
         });
     }

@@ -109,6 +109,7 @@ fn crossing(
         grid,
         arm,
         attachments,
+        None,
     )
     .expect("solves")
 }

@@ -176,12 +176,12 @@ fn sweeps_and_many_points_keep_only_the_histories_that_are_drawn() {
     use fbs::budget::Run;
     use fbs::solve::Record;
     const MIB: f64 = 1024.0 * 1024.0;
-    // The six 1000-offset sweeps: once 0.75 MB per walker job kept to the end (abort at
+    // The six sweeps of (nearly) 1000 offsets: once 0.75 MB per walker job kept to the end (abort at
     // 3.7 GB); now each job's peaks, and one job's histories per sweep for the HTML report.
     let mut rest = String::new();
     for i in 0..6 {
         rest += &format!(
-            "pedestrian w{i} {{ mass 75 kg  speed 1.34 m/s  path offset -1.4 to 1.4 step 0.0028 m }}\n"
+            "pedestrian w{i} {{ mass 75 kg  speed 1.34 m/s  path offset -1.4 to 1.4 step 0.0029 m }}\n"
         );
     }
     let sweeps = Fixture::new(rest).text();
@@ -197,14 +197,14 @@ fn sweeps_and_many_points_keep_only_the_histories_that_are_drawn() {
     assert!(drawn < 30.0 * MIB, "{drawn}");
     assert!(
         all > 2.0 * 1024.0 * MIB,
-        "every history of 6,006 jobs: {all}"
+        "every history of 5,796 jobs: {all}"
     );
     // 203 response points on a 4 km deck: one walker, whose 609 point histories of 600,000
     // steps the HTML report would draw (2.7 GiB, refused); the other reports need none of them.
     let points: Vec<String> = (0..203)
         .map(|i| format!("point p{i} {:.3} m", -1.4 + 0.014 * i as f64))
         .collect();
-    let mut f = Fixture::walker("mass 75 kg  speed 1.34 m/s  path centreline");
+    let mut f = Fixture::walker("mass 75 kg  speed 1.34 m/s  path offset 0 m");
     f.rows = f.rows.replace("S2 30 ", "S2 4000 ");
     let many = f.text().replace(
         "response at S1 points A, G, C",
