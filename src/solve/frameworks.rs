@@ -142,15 +142,21 @@ impl Solved {
             }
             any.then_some(sum)
         };
-        let max_abs = |x: &mut dyn Iterator<Item = f64>| x.fold(0.0_f64, |m, v| m.max(v.abs()));
         let bending = combine(&self.modal.bending, &|m| m.phi_w[section])
-            .map(|a| max_abs(&mut a.into_iter()));
+            .map(|a| a.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
         let translation = combine(&self.modal.coupled, &|m| m.phi_w[section]);
         let rotation = combine(&self.modal.coupled, &|m| m.phi_theta[section]);
+        // One pass over the history keeps every eccentricity's running peak: the inner loop
+        // over the eccentricities is branch-free and vectorises, where one pass per
+        // eccentricity read the two histories 41 times.
         let coupled = translation.zip(rotation).map(|(w, theta)| {
-            es.iter()
-                .map(|&e| max_abs(&mut w.iter().zip(&theta).map(|(w, t)| w + e * t)))
-                .collect()
+            let mut peak = vec![0.0_f64; es.len()];
+            for (&w, &t) in w.iter().zip(&theta) {
+                for (p, &e) in peak.iter_mut().zip(es) {
+                    *p = p.max((w + e * t).abs());
+                }
+            }
+            peak
         });
         Profile {
             response,
