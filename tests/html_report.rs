@@ -55,8 +55,11 @@ fn the_example_report_draws_every_plot() {
         "crowd peak acceleration against density flow S22",
         "walking speed against density flow",
         "code case sparse coefficient",
+        "code case sparse per point",
         "code case busy coefficient",
+        "code case busy per point",
         "code case groups coefficient",
+        "code case groups per point",
     ];
     assert_eq!(labels, expected);
     // A walker's history holds the limits of the checks and rules that apply to it, not the
@@ -114,6 +117,59 @@ fn crowd_plots_show_figure_11_and_the_speed_against_weidmann() {
     assert!(speeds.contains("Weidmann (1993)"));
     // The table lists every density with its mean ± sd.
     assert!(html.contains("<td class=\"num\">1.50 ped/m²</td>"));
+}
+
+#[test]
+fn code_cases_compare_bending_and_coupled_at_every_point() {
+    let report = page::report("bumerang-synthetic");
+    let html = report::render(&report, Format::Html, false);
+    let svgs = page::svgs(&html);
+    let figure = *svgs
+        .iter()
+        .find(|s| page::attribute(s, "aria-label") == Some("code case sparse per point"))
+        .expect("the per-point chart of `sparse`");
+    // Every method the case ran is in the legend, every point is named over its guide line.
+    for method in [
+        "bending only",
+        "coupled bending–torsion",
+        "multiplication factors",
+    ] {
+        assert!(
+            figure.contains(&format!(">\n{method}\n</text>")),
+            "{method}"
+        );
+    }
+    for point in ["A", "G", "C"] {
+        assert!(figure.contains(&format!(">\n{point}\n</text>")), "{point}");
+    }
+    // A marker per method and point: circles for bending, triangles and squares beside.
+    let circles = figure.matches("<circle").count();
+    assert!(circles >= 2 * 3, "{circles} circles");
+    // The comfort limit of SETRA-COMFORT (mean, 1.0 m/s²) and EN1990-A2-VERT's 0.7 hold
+    // for the whole deck; the caption names them.
+    let caption = html
+        .lines()
+        .find(|l| l.contains("Code case <code>sparse</code>: the governing peak acceleration"))
+        .expect("the caption");
+    assert!(caption.contains("bending only, coupled bending–torsion, multiplication factors"));
+    assert!(caption.contains("SETRA-COMFORT"), "{caption}");
+    // Bending-only is flat across the width, coupled is not: the Bumerang deck twists.
+    let sparse = report
+        .cases
+        .iter()
+        .find_map(|c| match c {
+            report::CaseReport::Code(c) if c.case == "sparse" => Some(c),
+            _ => None,
+        })
+        .unwrap();
+    let at = |method: fbs::vocab::Method, p: &str| {
+        let r = sparse.results.iter().find(|r| r.method == method).unwrap();
+        r.points.get(p).unwrap().peak_accel.unwrap()
+    };
+    use fbs::vocab::Method::{Bending, Coupled};
+    assert_eq!(at(Bending, "A"), at(Bending, "C"));
+    assert!(at(Coupled, "C") > 1.4 * at(Bending, "C"));
+    assert!(at(Coupled, "A") < at(Bending, "A"));
 }
 
 #[test]

@@ -640,8 +640,55 @@ impl Page {
             self.push(&super::code_html::sheet(case));
             let caption = super::code_html::caption(case);
             self.figure(plot::coefficient::figure(case), plot::WIDTH, &caption);
+            self.code_points(report, case);
         }
         self.push("</section>\n");
+    }
+
+    /// A code case's governing peak acceleration per response point, bending-only against
+    /// coupled (and the factors where they ran), with the limits that hold there.
+    fn code_points(&mut self, report: &Report, case: &CodeReport) {
+        let methods = plot::code_points::methods(case);
+        let sections: Vec<plot::code_points::Section> =
+            distinct_sections(case.results.iter().map(|r| &r.section))
+                .into_iter()
+                .map(|name| plot::code_points::Section {
+                    points: panels(report, &case.case, &name, &methods, false),
+                    name,
+                })
+                .collect();
+        if sections.is_empty() || methods.is_empty() {
+            return;
+        }
+        let missing = case
+            .results
+            .iter()
+            .flat_map(|r| r.points.iter())
+            .any(|(_, p)| p.peak_accel.is_none());
+        let caption = format!(
+            "Code case <code>{}</code>: the governing peak acceleration at each response point \
+             (the largest over modes, mass hypotheses and required load cases), {}. The bending-only \
+             method ignores the deck's rotation, so its value is the same across the width; the \
+             coupled method adds the rotation of each mode, largest at the edges.{}{}",
+            escape(&case.case),
+            methods_sentence(&methods),
+            if missing {
+                " A point without a marker has no value (no required load case, or the factors \
+                 undefined at a node of a mode)."
+            } else {
+                ""
+            },
+            limit_sentence(
+                sections
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|p| &p.limits))
+            )
+        );
+        self.figure(
+            plot::code_points::figure(case, &sections),
+            plot::WIDTH,
+            &caption,
+        );
     }
 
     fn crowds(&mut self, report: &Report) {

@@ -7,6 +7,7 @@
 //! the page, so the font sizes here are about 1.3 times what a reader sees on paper.
 
 mod axes;
+pub mod code_points;
 pub mod coefficient;
 mod contour;
 pub mod crowd;
