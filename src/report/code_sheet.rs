@@ -6,7 +6,7 @@ use super::contents::{CodeLoadReport, CodeMethodReport, CodePointReport, CodeRep
 use super::ordered::round;
 use crate::model::{DeckLine, Scenario};
 use crate::solve::results::{
-    Accel, CodeMethodResult, Framework, Mass, Sheet, WalkPath, WalkingLine,
+    Accel, CodeMethodResult, Curve, Framework, Mass, Sheet, WalkPath, WalkingLine,
 };
 
 /// The report of one sheet.
@@ -50,7 +50,7 @@ pub fn code_report(scenario: &Scenario, sheet: &Sheet) -> CodeReport {
         curves: sheet
             .curves
             .iter()
-            .map(|c| (c.label.to_owned(), c.points.clone()))
+            .map(|&c| (c.label().to_owned(), sampled(c)))
             .collect(),
         loads: sheet
             .lines
@@ -147,4 +147,16 @@ fn rounded(value: &impl serde::Serialize) -> serde_json::Map<String, serde_json:
         Ok(serde_json::Value::Object(o)) => o,
         _ => serde_json::Map::new(),
     }
+}
+
+/// A guide's coefficient every 0.05 Hz from 0 to 9 Hz, for the chart: fine enough that the
+/// UK NA's spline k(f) looks smooth and Sétra's and HIVOSS's corners (at multiples of
+/// 0.05 Hz) are drawn where they are.
+fn sampled(curve: Curve) -> Vec<(f64, f64)> {
+    (0..=180)
+        .map(|i| {
+            let f = f64::from(i) * 0.05;
+            (f, curve.at(f))
+        })
+        .collect()
 }

@@ -13,8 +13,8 @@
 use serde::{Deserialize, Serialize};
 
 pub use super::code::{
-    Accel, Framework, Governing as CodeGoverning, GoverningPoint, Inputs as CodeInputs, LoadLine,
-    Mass, MethodResult as CodeMethodResult, PointAccel, Sheet, Terms, WalkingLine,
+    Accel, Curve, Framework, Governing as CodeGoverning, GoverningPoint, Inputs as CodeInputs,
+    LoadLine, Mass, MethodResult as CodeMethodResult, PointAccel, Sheet, Terms, WalkingLine,
 };
 pub use super::crowd_study::stats::Stats;
 pub use super::load::footfall::Dlf;

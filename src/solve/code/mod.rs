@@ -30,7 +30,7 @@ pub mod ukna;
 
 use serde::Serialize;
 
-use crate::model::{CodeCase, CodeModel, Deck, LoadCase, Method, Mode, Response, Scenario};
+use crate::model::{CodeCase, CodeModel, Deck, Group, LoadCase, Method, Mode, Response, Scenario};
 use crate::plan::WalkPath;
 use crate::solve::SolveError;
 use crate::solve::frameworks::NODE_FRACTION;
@@ -62,55 +62,61 @@ pub struct Sheet {
     pub curves: Vec<Curve>,
 }
 
-/// A guide's coefficient as a function of frequency, as points joined by straight lines.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Curve {
-    /// What it is and where it comes from: `ψ, Fig. 2.3 (cases 1, 2)`.
-    pub label: &'static str,
-    /// (f in Hz, value).
-    pub points: Vec<(f64, f64)>,
+/// A guide's coefficient as a function of frequency: which curve a sheet read, for the
+/// report's chart to sample (the solver reads it only at the modes' frequencies).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Curve {
+    /// Sétra ψ of Fig. 2.3 (load cases 1 and 2).
+    SetraFirst,
+    /// Sétra ψ of Fig. 2.4 (load case 3).
+    SetraSecond,
+    /// HIVOSS ψ of §4.5.1.
+    Hivoss,
+    /// UK NA k(f) of Fig. NA.8 for walkers (also the crowd's) or joggers.
+    #[serde(serialize_with = "group_name")]
+    Ukna(Group),
 }
 
-/// The coefficient curves of a model: breakpoints where the guide's curve is piecewise
-/// linear, a 0.05 Hz sampling of the spline k(f) for the UK NA.
+fn group_name<S: serde::Serializer>(group: &Group, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(match group {
+        Group::Walkers => "walkers",
+        Group::Joggers => "joggers",
+    })
+}
+
+impl Curve {
+    /// What it is and where it comes from: `ψ, Fig. 2.3 (cases 1, 2)`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Curve::SetraFirst => "ψ, Fig. 2.3 (cases 1, 2)",
+            Curve::SetraSecond => "ψ, Fig. 2.4 (case 3)",
+            Curve::Hivoss => "ψ, HIVOSS §4.5.1",
+            Curve::Ukna(Group::Walkers) => "k(f), Fig. NA.8 (walkers)",
+            Curve::Ukna(Group::Joggers) => "k(f), Fig. NA.8 (joggers)",
+        }
+    }
+
+    /// The coefficient at `f` Hz, as the sheet's lines read it.
+    pub fn at(self, f: f64) -> f64 {
+        match self {
+            Curve::SetraFirst => setra::psi_first(f),
+            Curve::SetraSecond => setra::psi_second(f),
+            Curve::Hivoss => hivoss::psi(f),
+            Curve::Ukna(group) => ukna::k(group, f),
+        }
+    }
+}
+
+/// The coefficient curves a model reads.
 fn curves(model: &CodeModel) -> Vec<Curve> {
-    let sampled = |f: &dyn Fn(f64) -> f64| {
-        (0..=180)
-            .map(|i| {
-                let x = f64::from(i) * 0.05;
-                (x, f(x))
-            })
-            .collect()
-    };
     match model {
-        CodeModel::Setra { class, .. } => {
-            let mut out = vec![Curve {
-                label: "ψ, Fig. 2.3 (cases 1, 2)",
-                points: sampled(&setra::psi_first),
-            }];
-            if setra::cases(*class).contains(&3) {
-                out.push(Curve {
-                    label: "ψ, Fig. 2.4 (case 3)",
-                    points: sampled(&setra::psi_second),
-                });
-            }
-            out
+        CodeModel::Setra { class, .. } if setra::cases(*class).contains(&3) => {
+            vec![Curve::SetraFirst, Curve::SetraSecond]
         }
-        CodeModel::Hivoss { .. } => vec![Curve {
-            label: "ψ, HIVOSS §4.5.1",
-            points: sampled(&hivoss::psi),
-        }],
-        CodeModel::UknaGroup { group, .. } => {
-            let group = *group;
-            vec![Curve {
-                label: "k(f), Fig. NA.8",
-                points: sampled(&|f| ukna::k(group, f)),
-            }]
-        }
-        CodeModel::UknaCrowd { .. } => vec![Curve {
-            label: "k(f), Fig. NA.8 (walkers)",
-            points: sampled(&|f| ukna::k(crate::model::Group::Walkers, f)),
-        }],
+        CodeModel::Setra { .. } => vec![Curve::SetraFirst],
+        CodeModel::Hivoss { .. } => vec![Curve::Hivoss],
+        CodeModel::UknaGroup { group, .. } => vec![Curve::Ukna(*group)],
+        CodeModel::UknaCrowd { .. } => vec![Curve::Ukna(Group::Walkers)],
     }
 }
 
