@@ -155,6 +155,11 @@ fn a_session_on_the_bumerang_example() {
         ("item", check, "‸\n"),
         ("rule option", text.len(), "\nrules setra { ‸ }"),
         ("rule option value", text.len(), "\nrules setra { class ‸ }"),
+        (
+            "rule option value, traffic",
+            text.len(),
+            "\nrules hivoss { traffic T‸ }",
+        ),
         ("deck line", check, "pedestrian p { path along ‸ }\n"),
         ("code model", check, "code c { ‸ }\n"),
         ("code class", check, "code c { setra class ‸ }\n"),
@@ -171,6 +176,18 @@ fn a_session_on_the_bumerang_example() {
         );
         completions.insert(what.into(), json!(labels(&items)));
     }
+    // After `class` or `traffic` only the guide's classes may follow: no keyword.
+    let values = |what: &str, classes: &[&str]| {
+        let want: Vec<String> = classes.iter().map(|c| format!("{c} (12)")).collect();
+        assert_eq!(completions[what], json!(want), "{what}");
+    };
+    values("code class", &["I", "II", "III"]);
+    values("code traffic class", &["TC1", "TC2", "TC3", "TC4", "TC5"]);
+    values("rule option value", &["I", "II", "III", "IV"]);
+    values(
+        "rule option value, traffic",
+        &["TC1", "TC2", "TC3", "TC4", "TC5"],
+    );
 
     // Formatting is `fbs fmt`'s output as one edit, and then nothing more.
     version += 1;

@@ -49,6 +49,16 @@ pub fn complete(analysis: &Analysis, offset: usize) -> Vec<CompletionItem> {
         }
         return out.items;
     }
+    let value_expected = rules.iter().any(|rule| {
+        vocabulary::starts(rule)
+            .iter()
+            .any(|s| *s == Start::Token("option_value".into()))
+    });
+    if value_expected && out.after_option_key() {
+        // `class ‸`, `traffic ‸`: only a class may follow, never a keyword.
+        out.option_values();
+        return out.items;
+    }
     for rule in &rules {
         for s in vocabulary::starts(rule) {
             match s {
@@ -274,6 +284,21 @@ impl Completions<'_> {
         for o in set.options {
             let values = o.values.join(", ");
             self.push(o.key, CompletionItemKind::PROPERTY, Some(values));
+        }
+    }
+
+    /// Whether the word before the cursor is an option's key, so that its value comes next:
+    /// `class` or `traffic` in a code case, a key of the rule set in a `rules` block.
+    fn after_option_key(&self) -> bool {
+        let Some(key) = self.cx.previous_word() else {
+            return false;
+        };
+        match self.cx.item {
+            Some("code") => matches!(key, "class" | "traffic"),
+            Some("rules") => self
+                .option_set()
+                .is_some_and(|set| set.options.iter().any(|o| o.key == key)),
+            _ => false,
         }
     }
 
