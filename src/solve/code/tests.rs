@@ -332,6 +332,55 @@ fn a_pure_torsion_mode_is_loaded_and_seen_only_by_the_coupled_method() {
     assert!(factors.points[2].peak_accel.is_none() && !factors.points[2].undefined.is_empty());
 }
 
+#[test]
+fn every_guide_sees_a_pure_torsion_mode_only_by_the_coupled_method() {
+    // φ_w = 0: in every guide's load model, zero at G, equal and opposite at edges
+    // symmetric about G (φ = e φ_θ), and the bending-only method reporting zero.
+    let s = span(1.9, |x| (0.0, 0.4 * (std::f64::consts::PI * x).sin()));
+    for code in every_model() {
+        let sheet = only(&s, code);
+        let mut loaded = false;
+        for l in &sheet.lines {
+            for r in &l.results {
+                let [a, g, c] = &r.points[..] else {
+                    panic!("A, G, C")
+                };
+                let values = [a, g, c].map(|p| p.peak_accel.value());
+                match r.method {
+                    Method::Coupled => {
+                        assert_eq!(values[1], Some(0.0), "{} G", sheet.model);
+                        assert_eq!(a.ordinate, -c.ordinate, "{}", sheet.model);
+                        assert!(a.ordinate != 0.0);
+                        assert_eq!(values[0], values[2], "{}", sheet.model);
+                        loaded |= l.required && values[0].is_some_and(|v| v > 0.01);
+                    }
+                    Method::Bending => {
+                        assert_eq!(values, [Some(0.0); 3], "{} bending", sheet.model)
+                    }
+                    Method::Factors => assert!(values.iter().all(Option::is_none)),
+                }
+            }
+        }
+        assert!(
+            loaded,
+            "{}: a required coupled line moves the edges",
+            sheet.model
+        );
+        assert_eq!(
+            governing(&sheet, Method::Bending, "A"),
+            0.0,
+            "{}",
+            sheet.model
+        );
+        assert_eq!(
+            governing(&sheet, Method::Bending, "C"),
+            0.0,
+            "{}",
+            sheet.model
+        );
+    }
+}
+
 /// Every case a sheet can be made of, on `s`.
 fn every_model() -> Vec<CodeCase> {
     let model = |model| CodeCase {
