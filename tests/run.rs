@@ -355,6 +355,35 @@ fn rules_lists_every_rule_and_explain_gives_clause_and_source() {
 }
 
 #[test]
+fn explain_says_which_models_are_not_implemented_and_why() {
+    // Issue 10: ISO 10137, the UK NA acceleration limits and lateral vibration have no source
+    // in the references; `fbs explain` says so by name instead of "no rule has the code".
+    for (asked, name, why) in [
+        ("ISO-10137", "ISO 10137", "base curves"),
+        ("NA.2.44.6", "UK NA acceleration limits", "k1–k4"),
+        ("uk na", "UK NA acceleration limits", "ukna walkers class C"),
+        ("lateral", "lateral vibration", "vertical modes"),
+    ] {
+        let out = fbs(root(), &["explain", asked]);
+        assert_eq!(out.status.code(), Some(0), "{asked}");
+        let explained = text(&out.stdout);
+        assert!(
+            explained.starts_with(&format!("{name} — not implemented\n")),
+            "{explained}"
+        );
+        assert!(explained.contains(why), "{asked}: {explained}");
+    }
+    let out = fbs(root(), &["explain", "iso 10137", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(&text(&out.stdout)).unwrap();
+    assert_eq!(json["implemented"], false);
+    let listing = text(&fbs(root(), &["rules"]).stdout);
+    assert!(listing.contains(
+        "not implemented (no source gives their numbers): ISO 10137, UK NA acceleration limits, \
+         lateral vibration, HIVOSS response-spectrum method"
+    ));
+}
+
+#[test]
 fn calibrate_measures_the_crowd_against_weidmann_on_the_scenarios_deck() {
     let out = fbs(
         root(),

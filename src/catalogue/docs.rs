@@ -3,6 +3,7 @@
 
 use std::fmt::Write;
 
+use super::unimplemented::{UNIMPLEMENTED, Unimplemented};
 use super::{RULES, RuleInfo, SETS};
 
 /// Every rule: code, set, status, summary; then the sets with their options.
@@ -36,8 +37,37 @@ pub fn table() -> String {
         };
         let _ = writeln!(out, "  {}{options}: {}", s.name, s.document);
     }
-    out.push_str("\nunverified rules run only when selected by their full code; `fbs explain CODE` tells more\n");
+    let missing: Vec<&str> = UNIMPLEMENTED.iter().map(|u| u.name).collect();
+    let _ = writeln!(
+        out,
+        "\nnot implemented (no source gives their numbers): {}",
+        missing.join(", ")
+    );
+    out.push_str("\nunverified rules run only when selected by their full code; `fbs explain CODE` tells more, and why a model is not implemented\n");
     out
+}
+
+/// Why a model is not implemented, for a terminal.
+pub fn explain_unimplemented(model: &Unimplemented) -> String {
+    format!(
+        "{} — not implemented
+
+{}
+",
+        model.name, model.why
+    )
+}
+
+/// Why a model is not implemented, as JSON: `{"name", "implemented": false, "why"}`.
+pub fn explain_unimplemented_json(model: &Unimplemented) -> String {
+    let value = serde_json::json!({
+        "name": model.name,
+        "implemented": false,
+        "why": model.why,
+    });
+    let mut s = serde_json::to_string_pretty(&value).expect("serialises");
+    s.push('\n');
+    s
 }
 
 /// The catalogue as JSON.

@@ -15,6 +15,7 @@ pub mod hivoss;
 pub mod references;
 pub mod selection;
 pub mod setra;
+pub mod unimplemented;
 
 use crate::diag::{Code, Problem, did_you_mean, name_list};
 

@@ -3,7 +3,7 @@
 use clap::{Args, ValueEnum};
 
 use super::Exit;
-use crate::catalogue::{self, docs};
+use crate::catalogue::{self, docs, unimplemented};
 use crate::diag::suggest;
 
 /// How `rules` and `explain` print.
@@ -22,7 +22,8 @@ pub struct RulesArgs {
 
 #[derive(Debug, Args)]
 pub struct ExplainArgs {
-    /// A rule code, e.g. `EN1990-A2-VERT` (see `fbs rules`)
+    /// A rule code, e.g. `EN1990-A2-VERT` (see `fbs rules`), or a model fbs does not
+    /// implement (`ISO 10137`, `NA.2.44.6`, `lateral`), to learn why
     #[arg(value_name = "CODE")]
     code: String,
     /// Output format
@@ -42,6 +43,13 @@ pub fn explain(args: &ExplainArgs) -> Exit {
     let found = catalogue::RULES
         .iter()
         .find(|r| r.code.eq_ignore_ascii_case(&args.code));
+    if let (None, Some(model)) = (found, unimplemented::find(&args.code)) {
+        match args.format {
+            DocFormat::Text => print!("{}", docs::explain_unimplemented(model)),
+            DocFormat::Json => print!("{}", docs::explain_unimplemented_json(model)),
+        }
+        return Exit::Ok;
+    }
     let Some(rule) = found else {
         let codes = catalogue::RULES.iter().map(|r| r.code);
         let hint = match suggest(&args.code, codes) {
