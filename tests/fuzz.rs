@@ -25,6 +25,11 @@ use fbs::budget::{Budget, Estimate};
 use fbs::source::Sources;
 use fbs::syntax::fmt::format_source;
 
+/// The tokens spliced into scenarios.
+#[path = "support/tokens.rs"]
+mod tokens;
+use tokens::TOKENS;
+
 const CORPUS: &[&str] = &[
     include_str!("../scenarios/simply-supported.fbs"),
     include_str!("../scenarios/crowd-quick.fbs"),
@@ -48,59 +53,6 @@ const RUN_BUDGET: Budget = Budget {
 const EXTREMES: &[&str] = &[
     "0", "-0", "1", "-1", "5e-324", "1e-308", "1e-300", "1e-160", "1e-6", "0.004", "2.5", "100000",
     "1e6", "1e100", "1e160", "1e300", "1e301", "1e308", "1e309", "-1e300",
-];
-
-/// Tokens spliced into scenarios: keywords, units, punctuation.
-const TOKENS: &[&str] = &[
-    "{",
-    "}",
-    "(",
-    ")",
-    ",",
-    ":",
-    "<",
-    "\"",
-    "#",
-    "\n",
-    "mode",
-    "crowd",
-    "pedestrian",
-    "deck",
-    "sections",
-    "shape",
-    "density",
-    "runs",
-    "speed",
-    "pacing",
-    "path",
-    "along",
-    "offset",
-    "to",
-    "step",
-    "from",
-    "check",
-    "analysis",
-    "response",
-    "at",
-    "points",
-    "rules",
-    "Hz",
-    "km",
-    "m",
-    "ms",
-    "kg",
-    "%",
-    "ped/m^2",
-    "m/s",
-    "1/m",
-    "S0",
-    "S1",
-    "V1",
-    "C",
-    "A",
-    "G",
-    "normal",
-    "lognormal",
 ];
 
 fn mutate(text: &str, rng: &mut impl Rng) -> String {
