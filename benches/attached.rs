@@ -19,7 +19,7 @@ use fbs::plan::crowd_size;
 use fbs::solve::attached::human::WalkingHuman;
 use fbs::solve::attached::{self, Attachments, Moving, Track, TrackPoint};
 use fbs::solve::crowd::{Population, SfmParams, Walls};
-use fbs::solve::crowd_study::{JobId, Window, realise};
+use fbs::solve::crowd_study::{JobId, Record, Window, realise};
 use fbs::solve::frameworks::{self, Start};
 use fbs::solve::grid::TimeGrid;
 use fbs::solve::load::Footfall;
@@ -60,7 +60,7 @@ fn footfalls(scenario: &Scenario, density: f64) -> Vec<Footfall> {
         WINDOW,
         &params,
         &mut rng,
-        true,
+        Record::FOOTFALLS,
     )
     .expect("realises")
     .footfalls

@@ -12,7 +12,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use fbs::plan::crowd_size;
 use fbs::solve::crowd::{Agents, Population, Sfm, SfmParams, Walls};
-use fbs::solve::crowd_study::{JobId, Window, realise};
+use fbs::solve::crowd_study::{JobId, Record, Window, realise};
 use fbs::source::Sources;
 
 #[path = "../tests/support/bumerang.rs"]
@@ -62,7 +62,7 @@ fn realisation(c: &mut Criterion) {
                 window,
                 &params,
                 &mut JobId::default().rng(1),
-                true,
+                Record::FOOTFALLS,
             )
             .unwrap()
         })

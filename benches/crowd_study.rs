@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use fbs::solve::crowd::{Population, SfmParams, Walls};
 use fbs::solve::crowd_study::calibration::{Setup, paper_densities, speed_density_table, table};
-use fbs::solve::crowd_study::{JobId, Window, realise};
+use fbs::solve::crowd_study::{JobId, Record, Window, realise};
 use rayon::prelude::*;
 
 #[path = "../tests/support/bumerang.rs"]
@@ -65,7 +65,7 @@ fn study(runs: u32) {
                 window,
                 &params,
                 &mut job.rng(1),
-                true,
+                Record::FOOTFALLS,
             )
             .expect("realisation");
             (r.n_pedestrians, r.footfalls.len())
@@ -110,7 +110,7 @@ fn one(walls: &Walls, density: f64, window: Window, params: &SfmParams) -> usize
         window,
         params,
         &mut JobId::default().rng(1),
-        true,
+        Record::FOOTFALLS,
     )
     .expect("realisation");
     r.n_pedestrians
@@ -168,7 +168,7 @@ fn scaling() {
                     window,
                     &params,
                     &mut job.rng(1),
-                    true,
+                    Record::FOOTFALLS,
                 )
                 .expect("realisation");
             });

@@ -18,7 +18,7 @@
 
 use rayon::prelude::*;
 
-use super::{JobError, JobId, Window, realise};
+use super::{JobError, JobId, Record, Window, realise};
 use crate::solve::crowd::{Population, SfmParams, Walls};
 
 /// Weidmann's (1993) speed–density law, m/s: v(ρ) = 1.34 (1 − exp(−1.913 (1/ρ − 1/5.4))),
@@ -107,7 +107,7 @@ pub fn speed_density_table(params: &SfmParams, setup: &Setup) -> Result<Vec<Row>
                 setup.window,
                 params,
                 &mut job.rng(setup.seed),
-                false,
+                Record::AVERAGES,
             )
             .map(|r| (r.n_pedestrians, r.mean_speed, r.mean_pacing))
             .map_err(|error| JobError { job, error })

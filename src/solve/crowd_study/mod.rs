@@ -20,7 +20,7 @@ pub mod realisation;
 pub mod seed;
 pub mod stats;
 
-pub use realisation::{Realisation, Record, Window, realise, realise_with};
+pub use realisation::{Realisation, Record, Window, realise};
 pub use seed::JobId;
 
 use std::sync::atomic::AtomicBool;
@@ -113,7 +113,7 @@ pub fn run(
         attached: None,
         diverged: Some(why),
     };
-    let realisation = match realise_with(
+    let realisation = match realise(
         &Walls::from_deck(deck),
         &Population::from(crowd),
         crowd.densities[job.density],
@@ -554,7 +554,7 @@ mod tests {
             },
             &SfmParams::default(),
             &mut JobId::default().rng(1),
-            true,
+            Record::FOOTFALLS,
         )
         .unwrap();
         assert!(

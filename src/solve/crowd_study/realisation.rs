@@ -52,29 +52,7 @@ pub struct Realisation {
 /// window's start.
 const WALKS_BEFORE: f64 = 1.0;
 
-/// Simulates one realisation at `density` ped/m² and returns its footfalls and averages.
-///
-/// Footfalls are kept when their contact, from the heel strike to T_c = 1/(0.76 f_s) later
-/// ([`contact_time`], Li et al. 2010, Section 2.1), overlaps the analysed window; their `time` counts from the
-/// window's start, so a step already in contact there has a negative time. The load at the
-/// window's start is thus the crowd's actual load at that instant, not a load switched on.
-pub fn realise(
-    walls: &Walls,
-    population: &Population,
-    density: f64,
-    window: Window,
-    params: &SfmParams,
-    rng: &mut impl Rng,
-    with_footfalls: bool,
-) -> Result<Realisation, CrowdError> {
-    let record = Record {
-        footfalls: with_footfalls,
-        cancel: None,
-    };
-    realise_with(walls, population, density, window, params, rng, record)
-}
-
-/// What [`realise_with`] keeps and obeys besides the simulation itself.
+/// What [`realise`] keeps and obeys besides the simulation itself.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Record<'a> {
     /// Whether to keep the footfalls (the structural solver needs them, calibration not).
@@ -84,8 +62,27 @@ pub struct Record<'a> {
     pub cancel: Option<&'a AtomicBool>,
 }
 
-/// [`realise`], keeping and obeying what `record` says.
-pub fn realise_with(
+impl Record<'static> {
+    /// The footfalls and the averages, never cancelled: what the structural solver needs.
+    pub const FOOTFALLS: Record<'static> = Record {
+        footfalls: true,
+        cancel: None,
+    };
+    /// Only the averages (size, speed, pacing), never cancelled: what calibration needs.
+    pub const AVERAGES: Record<'static> = Record {
+        footfalls: false,
+        cancel: None,
+    };
+}
+
+/// Simulates one realisation at `density` ped/m² and returns its averages, and its footfalls
+/// when `record` asks for them.
+///
+/// Footfalls are kept when their contact, from the heel strike to T_c = 1/(0.76 f_s) later
+/// ([`contact_time`], Li et al. 2010, Section 2.1), overlaps the analysed window; their `time` counts from the
+/// window's start, so a step already in contact there has a negative time. The load at the
+/// window's start is thus the crowd's actual load at that instant, not a load switched on.
+pub fn realise(
     walls: &Walls,
     population: &Population,
     density: f64,
@@ -196,7 +193,7 @@ mod tests {
             window(),
             &SfmParams::default(),
             &mut job.rng(11),
-            true,
+            Record::FOOTFALLS,
         )
         .unwrap()
     }
@@ -256,7 +253,7 @@ mod tests {
             window(),
             &SfmParams::default(),
             &mut JobId::default().rng(1),
-            false,
+            Record::AVERAGES,
         );
         assert!(matches!(err, Err(CrowdError::Empty { .. })));
     }
