@@ -115,8 +115,34 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    /// The cost of `scenario` run on `threads` threads.
+    /// The cost of `scenario` run on `threads` threads: of every variant of its parameter
+    /// study, each at its own values (a higher frequency shortens the integration step).
     pub fn of(scenario: &Scenario, threads: usize) -> Estimate {
+        let variants = scenario.variant_count();
+        if variants == 1 {
+            return Estimate::of_one(scenario, threads);
+        }
+        let mut total = Estimate::of_one(&scenario.varied(0), threads);
+        for v in 1..variants {
+            let one = Estimate::of_one(&scenario.varied(v), threads);
+            if one.step < total.step {
+                (total.step, total.shortened_by) = (one.step, one.shortened_by);
+            }
+            for (sum, case) in total.cases.iter_mut().zip(one.cases) {
+                sum.jobs += case.jobs;
+                sum.instructions += case.instructions;
+                sum.retained += case.retained;
+                sum.working = sum.working.max(case.working);
+            }
+        }
+        for case in &mut total.cases {
+            case.breakdown = format!("{}, in each of {variants} variants", case.breakdown);
+        }
+        total
+    }
+
+    /// The cost of one variant.
+    fn of_one(scenario: &Scenario, threads: usize) -> Estimate {
         let step = scenario.analysis.max_step(&scenario.modes);
         let shortened_by = (step < scenario.analysis.time_step).then(|| {
             (0..scenario.modes.len())

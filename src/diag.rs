@@ -138,10 +138,12 @@ pub enum Code {
     DefaultTimeStep,
     /// N104: a crowd without `seed`: seed 0.
     DefaultSeed,
+    /// N105: a `vary` line without the scenario's own value: the nominal value is added.
+    NominalAdded,
 }
 
 impl Code {
-    pub const ALL: [Code; 59] = [
+    pub const ALL: [Code; 60] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -201,6 +203,7 @@ impl Code {
         Code::DefaultPoints,
         Code::DefaultTimeStep,
         Code::DefaultSeed,
+        Code::NominalAdded,
     ];
 
     /// The code as shown, e.g. `E111`.
@@ -265,6 +268,7 @@ impl Code {
             Code::DefaultPoints => "N102",
             Code::DefaultTimeStep => "N103",
             Code::DefaultSeed => "N104",
+            Code::NominalAdded => "N105",
         }
     }
 

@@ -1,7 +1,8 @@
 //! The whole pipeline for one loaded scenario: plan → solve → assess → report. This is what
 //! `fbs run` does after loading, and what tests and other front ends call.
 
-use crate::assess::{self, observations};
+use crate::assess::observations::Observation;
+use crate::assess::{self, Assessment, observations};
 use crate::catalogue::selection::{Layer, Selection};
 use crate::diag::{Severity, Warned};
 use crate::load::Loaded;
@@ -77,21 +78,35 @@ pub fn finish(
     options: Options,
     outputs: Vec<JobOutput>,
 ) -> Result<Report, SolveError> {
-    let scenario = &as_run(loaded, options);
-    let mut results: Vec<JobResult> = solve::results_of(scenario, outputs)?;
+    let study = &as_run(loaded, options);
     let selection = Selection::resolve(layers);
-    for case in rule_cases(scenario, &selection) {
-        results.push(JobResult::Code(solve::code::sheet(scenario, None, &case)?));
+    // Each variant's outputs are consecutive in the plan (the variant is its outermost loop).
+    let mut per_variant: Vec<Vec<JobOutput>> = vec![Vec::new(); study.variant_count()];
+    for (job, output) in plan::plan(study).iter().zip(outputs) {
+        per_variant[job.variant()].push(output);
     }
-    let rows = observations::collect(scenario, &results);
-    let sheets: Vec<&Sheet> = results
-        .iter()
-        .filter_map(|r| match r {
-            JobResult::Code(s) => Some(s),
-            _ => None,
-        })
+    let mut assessed = Vec::with_capacity(per_variant.len());
+    for (v, outputs) in per_variant.into_iter().enumerate() {
+        assessed.push(assess_variant(&study.variant(v), outputs, &selection)?);
+    }
+    let nominal = study.nominal_variant();
+    let scenario = &study.variant(nominal);
+    let rows: Vec<(Vec<Observation>, Assessment)> = (assessed.iter_mut())
+        .map(|(_, rows, a)| (std::mem::take(rows), a.clone()))
         .collect();
-    let assessment = assess::assess(scenario, &rows, &sheets, &selection);
+    let governed = (study.variant_count() > 1).then(|| {
+        let labels = report::variation::labels(study);
+        assess::variants::governing(
+            study,
+            &rows.iter().map(|r| r.1.clone()).collect::<Vec<_>>(),
+            nominal,
+            &labels,
+        )
+    });
+    let (results, _, nominal_assessment) = assessed.swap_remove(nominal);
+    let assessment = governed
+        .as_ref()
+        .map_or(&nominal_assessment, |g| &g.assessment);
     let frf = solve::attached::jobs::frequency_responses(scenario);
     let inputs = Inputs {
         warnings: warnings(loaded),
@@ -117,14 +132,34 @@ pub fn finish(
             })
             .collect(),
     };
-    Ok(report::build(
-        name,
-        scenario,
-        results,
-        frf,
-        &assessment,
-        inputs,
-    ))
+    let mut report = report::build(name, scenario, results, frf, assessment, inputs);
+    if let Some(governed) = &governed {
+        report.variation = Some(report::variation::build(study, &rows, governed));
+    }
+    Ok(report)
+}
+
+/// One variant's results (the jobs' outputs merged, the design-code sheets, declared and the
+/// rule sets' own), their observations, and their assessment.
+fn assess_variant(
+    scenario: &Checked<Scenario>,
+    outputs: Vec<JobOutput>,
+    selection: &Selection,
+) -> Result<(Vec<JobResult>, Vec<Observation>, Assessment), SolveError> {
+    let mut results: Vec<JobResult> = solve::results_of(scenario, outputs)?;
+    for case in rule_cases(scenario, selection) {
+        results.push(JobResult::Code(solve::code::sheet(scenario, None, &case)?));
+    }
+    let rows = observations::collect(scenario, &results);
+    let sheets: Vec<&Sheet> = results
+        .iter()
+        .filter_map(|r| match r {
+            JobResult::Code(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    let assessment = assess::assess(scenario, &rows, &sheets, selection);
+    Ok((results, rows, assessment))
 }
 
 /// The commit fbs was built from, as `git describe` gave it at compile time; `None` for a

@@ -21,6 +21,14 @@ pub enum Job {
 }
 
 impl Job {
+    /// The variant of the parameter study the job runs on (0 without one).
+    pub fn variant(&self) -> usize {
+        match self {
+            Job::Walker(job) => job.variant,
+            Job::Crowd(job) => job.variant,
+        }
+    }
+
     /// A rough measure of the job's cost, for progress bars and their time left: the
     /// body-seconds it simulates. A walker's crossing counts as one body for the deck length
     /// in metres (a crossing at 1 m/s); a crowd realisation as every pedestrian on the deck
@@ -42,6 +50,8 @@ impl Job {
 /// One walker crossing: a `pedestrian` case, or one offset of its sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WalkerJob {
+    /// The variant of the parameter study ([`Scenario::variant_count`]).
+    pub variant: usize,
     /// Index into `Scenario::cases` (a [`LoadCase::Pedestrian`]).
     pub case: usize,
     pub path: WalkPath,
@@ -123,9 +133,13 @@ impl WalkPath {
 }
 
 /// One realisation of a `crowd` case: its random stream is keyed by (the case's seed, `case`,
-/// `density`, `run`) (see `solve::crowd_study::JobId::rng`).
+/// `density`, `run`) (see `solve::crowd_study::JobId::rng`), not by the variant: every variant
+/// of a parameter study walks the same crowds (common random numbers), so that the difference
+/// between variants is the parameter's effect and not Monte Carlo noise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct CrowdJob {
+    /// The variant of the parameter study ([`Scenario::variant_count`]).
+    pub variant: usize,
     /// Index into `Scenario::cases` (a [`LoadCase::Crowd`]).
     pub case: usize,
     /// Index into the case's densities.
@@ -134,21 +148,39 @@ pub struct CrowdJob {
     pub run: u32,
 }
 
-/// The jobs of a scenario in case order: one per `pedestrian` case, one per offset of a sweep,
-/// and for a crowd one per density and run (all runs of a density together).
+/// The jobs of a scenario, variant by variant of its parameter study (the variant is the
+/// outermost loop, so that each variant's jobs are consecutive), and within a variant in case
+/// order: one per `pedestrian` case, one per offset of a sweep, and for a crowd one per
+/// density and run (all runs of a density together).
 pub fn plan(scenario: &Checked<Scenario>) -> Vec<Job> {
     let mut jobs = Vec::new();
+    for variant in 0..scenario.variant_count() {
+        variant_jobs(scenario, variant, &mut jobs);
+    }
+    jobs
+}
+
+/// The jobs of one variant, in case order.
+fn variant_jobs(scenario: &Scenario, variant: usize, jobs: &mut Vec<Job>) {
     for (case, load) in scenario.cases.iter().enumerate() {
         let walker = match load {
             LoadCase::Pedestrian(walker) => walker,
             LoadCase::Crowd(crowd) => {
-                jobs.extend(crowd_jobs(case, crowd.densities.len(), crowd.runs).map(Job::Crowd));
+                let runs = crowd_jobs(case, crowd.densities.len(), crowd.runs);
+                jobs.extend(runs.map(|job| Job::Crowd(CrowdJob { variant, ..job })));
                 continue;
             }
             // Design-code cases are computed by `solve::code`, not planned into jobs yet.
             LoadCase::Code(_) => continue,
         };
-        let walker_job = |path, offset| Job::Walker(WalkerJob { case, path, offset });
+        let walker_job = |path, offset| {
+            Job::Walker(WalkerJob {
+                variant,
+                case,
+                path,
+                offset,
+            })
+        };
         match &walker.path {
             Path::Along { line, inset } => jobs.push(walker_job(
                 WalkPath::Along {
@@ -165,13 +197,18 @@ pub fn plan(scenario: &Checked<Scenario>) -> Vec<Job> {
             ),
         }
     }
-    jobs
 }
 
-/// The realisations of a crowd case, density by density, run by run.
+/// The realisations of a crowd case, density by density, run by run (of variant 0).
 pub fn crowd_jobs(case: usize, densities: usize, runs: u32) -> impl Iterator<Item = CrowdJob> {
-    (0..densities)
-        .flat_map(move |density| (0..runs).map(move |run| CrowdJob { case, density, run }))
+    (0..densities).flat_map(move |density| {
+        (0..runs).map(move |run| CrowdJob {
+            variant: 0,
+            case,
+            density,
+            run,
+        })
+    })
 }
 
 /// One machine's share of a study split over `count` machines (`fbs run --shard K/N`).

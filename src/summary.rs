@@ -30,6 +30,9 @@ pub fn summary(loaded: &Warned<Loaded>) -> String {
         row(&mut out, "bodies", &line);
     }
     row(&mut out, "analysis", &analysis(s));
+    if let Some(line) = variants(s) {
+        row(&mut out, "variants", &line);
+    }
     row(&mut out, "checks", &checks(s));
     for note in notes(loaded) {
         row(&mut out, "note", note);
@@ -314,6 +317,39 @@ fn analysis(s: &Scenario) -> String {
         responses.join(", "),
         time_step(s)
     )
+}
+
+/// `27 variants (9 × 3): frequency of V2 3.042 Hz (−10 %) … 3.718 Hz (+10 %), damping of V2
+/// 0.4 % … 1.5 %; every load case on each`, or `None` without a parameter study.
+fn variants(s: &Scenario) -> Option<String> {
+    let axes = &s.analysis.variation;
+    if axes.is_empty() {
+        return None;
+    }
+    let lengths: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+    let ranges: Vec<String> = axes
+        .iter()
+        .map(|a| {
+            let last = a.values.len() - 1;
+            format!(
+                "{} {} … {}",
+                a.parameter.describe(&s.modes),
+                a.label(0),
+                a.label(last)
+            )
+        })
+        .collect();
+    let count = s.variant_count();
+    let product = if axes.len() > 1 {
+        format!(" ({})", lengths.join(" × "))
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "{count} variant{}{product}: {}; every load case on each",
+        if count == 1 { "" } else { "s" },
+        ranges.join(", ")
+    ))
 }
 
 /// `5 ms`, or `5 ms, 0.17 ms for V9 at 100 Hz` when the highest mode shortens the step

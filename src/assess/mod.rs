@@ -7,6 +7,7 @@ pub mod checks;
 pub mod observations;
 pub mod outcome;
 pub mod rules;
+pub mod variants;
 
 use checks::CheckResult;
 use observations::Observation;

@@ -26,6 +26,24 @@ pub struct Governing {
     pub method: Method,
     pub section: String,
     pub point: String,
+    /// The variant of a parameter study where the value was found (absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub variant: Option<VariantRef>,
+}
+
+/// A variant of a parameter study: its number and its values in words.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct VariantRef {
+    pub index: usize,
+    /// `frequency of V2 3.042 Hz (−10 %)`, the values of every varied parameter.
+    pub label: String,
+}
+
+impl VariantRef {
+    /// `variant 3 (frequency of V2 3.042 Hz (−10 %))`.
+    pub fn describe(&self) -> String {
+        format!("variant {} ({})", self.index, self.label)
+    }
 }
 
 impl Governing {
@@ -44,6 +62,7 @@ impl Governing {
             method: o.method,
             section: scenario.deck.sections[response.section].name.clone(),
             point: response.points[o.point].name.clone(),
+            variant: None,
         }
     }
 
@@ -63,7 +82,11 @@ impl Governing {
         if let Some(d) = self.density_ped_m2 {
             s.push_str(&format!(" @ {d:.2} ped/m²"));
         }
-        format!("{s}, {}, {} {}", self.method, self.section, self.point)
+        let place = format!("{s}, {}, {} {}", self.method, self.section, self.point);
+        match &self.variant {
+            Some(v) => format!("{place}, {}", v.describe()),
+            None => place,
+        }
     }
 }
 
@@ -124,6 +147,7 @@ mod tests {
             method: Method::Coupled,
             section: "S1".into(),
             point: "C".into(),
+            variant: None,
         };
         assert_eq!(g.describe(), "w @ 0.00 m, coupled, S1 C");
         g.offset_m = Some(0.5);

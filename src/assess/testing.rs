@@ -78,6 +78,7 @@ pub fn scenario(frequency: f64) -> Scenario {
                     .collect(),
             }],
             time_step: 0.005,
+            variation: Vec::new(),
         },
         checks: vec![],
         rules: RuleSelection::default(),

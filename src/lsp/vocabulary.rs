@@ -246,6 +246,7 @@ mod tests {
             "tuning",
             "interaction",
             "model",
+            "vary",
         ];
         for w in words() {
             for p in &w.places {

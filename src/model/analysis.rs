@@ -5,6 +5,7 @@
 use crate::diag::{Code, Problem, did_you_mean};
 use crate::model::loads::section;
 use crate::model::units::{Dim, Slot};
+use crate::model::variation;
 use crate::model::{
     Analysis, Ctx, DEFAULT_TIME_STEP, Deck, Method, Mode, Once, Point, Response, duplicate,
 };
@@ -27,6 +28,7 @@ pub fn check(
     let mut method = Once::new("method");
     let mut time_step = Once::new("time step");
     let mut responses = Vec::new();
+    let mut vary = Vec::new();
     for stmt in body.map_or(&[][..], |b| &b.stmts) {
         match &stmt.kind {
             AnalysisStmt::Method(m) => method.set(cx, m, stmt.span),
@@ -36,6 +38,7 @@ pub fn check(
             }
             // Checked with the load cases it applies to (`model::scenario`).
             AnalysisStmt::Interaction(_) => {}
+            AnalysisStmt::Vary(v) => vary.push((v, stmt.span)),
         }
     }
     let methods = match method.get() {
@@ -76,6 +79,7 @@ pub fn check(
                     "the default `time step 5 ms` resolves peaks within 0.2 %; leave it out unless you study convergence",
                 )),
     };
+    let variation = variation::check(cx, &vary, modes);
     let deck = deck?;
     let responses = if responses.is_empty() {
         let modes = modes?;
@@ -144,6 +148,7 @@ pub fn check(
         methods: methods?,
         responses,
         time_step: time_step?,
+        variation: variation?,
     })
 }
 

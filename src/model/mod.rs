@@ -19,9 +19,11 @@ mod plausibility;
 mod rules;
 mod table;
 pub mod units;
+mod variation;
 
 pub use loads::{JAM_DENSITY, MAX_CROWD_DENSITY};
 pub use scenario::*;
+pub use variation::MAX_VARIANTS;
 
 use crate::diag::{Code, Diagnostic, Problem, Severity, Warned};
 use crate::source::{SourceId, Sources, Span};

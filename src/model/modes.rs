@@ -13,7 +13,7 @@ use crate::syntax::ast::{Block, ModeStmt, Name, Table as AstTable};
 /// Natural frequencies, Hz. Footbridge modes that pedestrians excite lie below 15 Hz or so (the
 /// fifth harmonic of a fast pace); a stiffer mode only follows the load statically. The upper
 /// limit also bounds the integration step (see [`crate::model::Analysis::max_step`]) at 0.17 ms.
-const FREQUENCY: Bounds = Bounds {
+pub(crate) const FREQUENCY: Bounds = Bounds {
     min: 0.05,
     max: 100.0,
     min_included: true,
@@ -22,7 +22,7 @@ const FREQUENCY: Bounds = Bounds {
 };
 
 /// Damping ratios: structural damping of a footbridge is a few percent at most.
-const DAMPING: Bounds = Bounds {
+pub(crate) const DAMPING: Bounds = Bounds {
     min: 1e-4,
     max: 0.2,
     min_included: true,

@@ -256,6 +256,146 @@ pub struct Analysis {
     pub responses: Vec<Response>,
     /// Integration time step, s (default 5 ms).
     pub time_step: f64,
+    /// The axes of a parameter study (`vary …`), in the order written; empty without one.
+    /// The variants are their cartesian product, the first axis varying slowest.
+    pub variation: Vec<Vary>,
+}
+
+/// One `vary` line: a parameter and the values it takes, nominal included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    pub parameter: Parameter,
+    /// The parameter's values in SI units (Hz, a damping ratio, a factor on the deck's mass),
+    /// in the order written; one of them is exactly the scenario's own value.
+    pub values: Vec<f64>,
+    /// Index into `values` of the scenario's own value.
+    pub nominal: usize,
+    /// Whether the line was written as changes in % of the nominal value.
+    pub relative: bool,
+}
+
+/// What a `vary` line changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    /// The natural frequency of a mode (index into `Scenario::modes`), Hz.
+    Frequency(usize),
+    /// The damping ratio of a mode.
+    Damping(usize),
+    /// A factor on every section's mass and rotational inertia (the mode shapes and the
+    /// dampers stay as given).
+    DeckMass,
+}
+
+impl Parameter {
+    /// `frequency of V2`, `mass of deck`.
+    pub fn describe(&self, modes: &[Mode]) -> String {
+        match *self {
+            Parameter::Frequency(m) => format!("frequency of {}", modes[m].name),
+            Parameter::Damping(m) => format!("damping of {}", modes[m].name),
+            Parameter::DeckMass => "mass of deck".to_owned(),
+        }
+    }
+}
+
+impl Vary {
+    /// The value at `step` as the reports write it: `3.042 Hz (−10 %)` for a frequency,
+    /// `0.4 %` for a damping ratio, `×0.9 (−10 %)` for the deck mass; the scenario's own
+    /// value is marked `nominal`.
+    pub fn label(&self, step: usize) -> String {
+        let trim = |x: f64, decimals: usize| {
+            let t = format!("{x:.decimals$}");
+            let t = if t.contains('.') {
+                t.trim_end_matches('0').trim_end_matches('.').to_owned()
+            } else {
+                t
+            };
+            if t == "-0" {
+                "0".to_owned()
+            } else {
+                t.replace('-', "−")
+            }
+        };
+        let v = self.values[step];
+        let change = v / self.values[self.nominal] - 1.0;
+        let change = if step == self.nominal {
+            "nominal".to_owned()
+        } else if change > 0.0 {
+            format!("+{} %", trim(100.0 * change, 2))
+        } else {
+            format!("{} %", trim(100.0 * change, 2))
+        };
+        match self.parameter {
+            Parameter::Frequency(_) => format!("{} Hz ({change})", trim(v, 3)),
+            Parameter::Damping(_) if step == self.nominal => {
+                format!("{} % (nominal)", trim(100.0 * v, 3))
+            }
+            Parameter::Damping(_) => format!("{} %", trim(100.0 * v, 3)),
+            Parameter::DeckMass => format!("×{} ({change})", trim(v, 3)),
+        }
+    }
+}
+
+impl Scenario {
+    /// Variants of the parameter study: the product of the axes' lengths, 1 without `vary`.
+    pub fn variant_count(&self) -> usize {
+        self.analysis
+            .variation
+            .iter()
+            .map(|v| v.values.len())
+            .product()
+    }
+
+    /// The index into each axis's values of variant `index` (the first axis varies slowest).
+    pub fn variant_steps(&self, index: usize) -> Vec<usize> {
+        let mut rest = index;
+        let mut steps = vec![0; self.analysis.variation.len()];
+        for (k, axis) in self.analysis.variation.iter().enumerate().rev() {
+            steps[k] = rest % axis.values.len();
+            rest /= axis.values.len();
+        }
+        steps
+    }
+
+    /// The variant in which every parameter has the scenario's own value.
+    pub fn nominal_variant(&self) -> usize {
+        (self.analysis.variation.iter())
+            .fold(0, |index, axis| index * axis.values.len() + axis.nominal)
+    }
+
+    /// The scenario of variant `index` ([`Checked::variant`] for a checked one), without
+    /// `vary`: each parameter set to its value there. A parameter at its nominal step is
+    /// left untouched, so the nominal variant is the scenario itself, bit for bit.
+    pub fn varied(&self, index: usize) -> Scenario {
+        let mut s = self.clone();
+        let steps = s.variant_steps(index);
+        let variation = std::mem::take(&mut s.analysis.variation);
+        for (axis, step) in variation.iter().zip(steps) {
+            if step == axis.nominal {
+                continue;
+            }
+            let value = axis.values[step];
+            match axis.parameter {
+                Parameter::Frequency(m) => s.modes[m].frequency = value,
+                Parameter::Damping(m) => s.modes[m].damping = value,
+                Parameter::DeckMass => {
+                    for section in &mut s.deck.sections {
+                        section.mass *= value;
+                        section.inertia *= value;
+                    }
+                }
+            }
+        }
+        s
+    }
+}
+
+impl Checked<Scenario> {
+    /// Variant `index` of the parameter study as a checked scenario of its own
+    /// ([`Scenario::varied`]).
+    pub fn variant(&self, index: usize) -> Checked<Scenario> {
+        // Every value passed the bounds of its parameter in `model::variation`.
+        Checked(self.0.varied(index))
+    }
 }
 
 /// Largest relative error (ωh)²/12 allowed for the linear interpolation of the footfall force

@@ -70,6 +70,7 @@ pub fn build(
             reasons: assessment.verdict.reasons.clone(),
             marginal: assessment.verdict.marginal.clone(),
         },
+        variation: None,
         provenance: provenance(scenario, inputs, assessment),
         deck: geometry(scenario),
         weidmann_curve,

@@ -28,6 +28,11 @@ pub struct Report {
     pub checks: Vec<CheckReport>,
     pub findings: Vec<FindingReport>,
     pub verdict: VerdictReport,
+    /// The parameter study (`vary` lines), when there is one: the cases above are its nominal
+    /// variant, the checks and findings each at its governing variant, the verdict the worst
+    /// over the variants.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub variation: Option<VariationReport>,
     /// What the calculation rests on: version, inputs and their hashes, steps, seeds, runs,
     /// load models and their sources.
     pub provenance: Provenance,
@@ -682,4 +687,87 @@ pub struct VerdictReport {
     /// The checks whose limit lies inside a Monte Carlo confidence interval: the verdict
     /// could turn with another random sample.
     pub marginal: Vec<String>,
+}
+
+/// A parameter study: its parameters and variants, each response per variant, and each
+/// check's value per variant with the one that governs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariationReport {
+    /// The `vary` lines, in the order written (the first varies slowest).
+    pub parameters: Vec<ParameterReport>,
+    /// The variant where every parameter has the scenario's own value.
+    pub nominal: usize,
+    pub variants: Vec<VariantReport>,
+    /// Every response point and method of every load case, per variant.
+    pub responses: Vec<VariedResponse>,
+    /// Every check, per variant.
+    pub checks: Vec<VariedCheck>,
+}
+
+/// One varied parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParameterReport {
+    /// `frequency of V2`, `damping of V2`, `mass of deck`.
+    pub parameter: String,
+    /// The unit of `values`: `Hz`, `ratio` (damping) or `factor` (deck mass).
+    pub unit: &'static str,
+    pub nominal: f64,
+    pub values: Vec<f64>,
+}
+
+/// One variant of the study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariantReport {
+    pub index: usize,
+    /// The value of each parameter, in the order of `parameters`.
+    pub values: Vec<f64>,
+    /// The values in words: `frequency of V2 3.042 Hz (−10 %)`.
+    pub label: String,
+    pub nominal: bool,
+    /// The verdict of this variant alone.
+    pub verdict: Outcome,
+}
+
+/// One response per variant: a load case's peak acceleration at a point by a method (a
+/// walker sweep's largest over its offsets, a crowd's largest mean over its densities, a
+/// code case's governing value).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariedResponse {
+    pub case: String,
+    pub method: Method,
+    pub section: String,
+    pub point: String,
+    pub metric: Metric,
+    /// `mean` for a crowd: the statistic over its realisations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stat: Option<Stat>,
+    /// Per variant; `null` where the method has no value.
+    pub values: Vec<Option<f64>>,
+    /// The variant with the largest value.
+    pub governing: Option<usize>,
+    /// The checks on this metric, point and method that hold this case.
+    pub limits: Vec<LimitReport>,
+}
+
+/// A check's limit beside a response.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitReport {
+    pub check: String,
+    pub stat: Stat,
+    pub op: Op,
+    pub limit: f64,
+}
+
+/// A check per variant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariedCheck {
+    pub check: String,
+    pub op: Op,
+    pub limit: f64,
+    pub unit: &'static str,
+    pub values: Vec<Option<f64>>,
+    pub margins_percent: Vec<Option<f64>>,
+    pub outcomes: Vec<Outcome>,
+    /// The variant whose result is the check's result.
+    pub governing: usize,
 }

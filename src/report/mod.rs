@@ -14,6 +14,7 @@ mod ordered;
 mod plot;
 mod table;
 pub mod text;
+pub mod variation;
 
 pub use build::{Inputs, build};
 pub use contents::*;

@@ -109,6 +109,8 @@ pub fn run_with(
 
 /// The results of a scenario from its jobs' outputs in job order: [`merge`]d, then the sheet
 /// of every declared design-code case (computed from the scenario alone, needing no job).
+/// For a parameter study, call it per variant with that variant's scenario and outputs
+/// (`pipeline::finish` does).
 pub fn results_of(
     scenario: &Checked<Scenario>,
     outputs: Vec<JobOutput>,
@@ -126,6 +128,10 @@ pub fn outputs(
     control: Control,
 ) -> Result<Vec<JobOutput>, SolveError> {
     let cancelled = || control.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    // Each variant of a parameter study as a scenario of its own, made once.
+    let variants: Vec<Checked<Scenario>> = (0..scenario.variant_count())
+        .map(|v| scenario.variant(v))
+        .collect();
     let work: Vec<f64> = jobs.iter().map(|job| job.work(scenario)).collect();
     let total = work.iter().sum();
     // Jobs and work finished so far, updated together.
@@ -137,7 +143,7 @@ pub fn outputs(
             if cancelled() {
                 return Err(SolveError::Cancelled);
             }
-            let out = run_job_with(scenario, job, control.cancel);
+            let out = run_job_with(&variants[job.variant()], job, control.cancel);
             if let Some(progress) = control.progress {
                 let mut f = finished
                     .lock()
@@ -159,7 +165,8 @@ pub fn outputs(
     outputs.into_iter().collect()
 }
 
-/// Executes one job.
+/// Executes one job on `scenario` as it is (for a job of a parameter study's variant, pass
+/// that variant's scenario, [`Checked::variant`]).
 pub fn run_job(scenario: &Checked<Scenario>, job: &Job) -> Result<JobOutput, SolveError> {
     run_job_with(scenario, job, None)
 }

@@ -86,6 +86,7 @@ pub fn analysis(section: usize, points: &[(&str, f64)], time_step: f64) -> Analy
                 .collect(),
         }],
         time_step,
+        variation: Vec::new(),
     }
 }
 

@@ -273,6 +273,19 @@ pub enum AnalysisStmt {
     },
     TimeStep(Quantity),
     Interaction(Interaction),
+    Vary(Vary),
+}
+
+/// `vary PARAMETER of TARGET VALUES`: one axis of a parameter study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// `frequency`, `damping` or `mass`, as written.
+    pub parameter: Name,
+    /// The mode's name, or `deck` for the mass.
+    pub target: Name,
+    pub values: Values,
+    /// Whether the list was written in brackets (`[0.5 %, 1 %]`).
+    pub bracketed: bool,
 }
 
 /// A point of a `response` line: `A`, a named offset, or `point NAME 0.9 m`.

@@ -244,6 +244,19 @@ impl Printer<'_> {
                     let text = match &stmt.kind {
                         AnalysisStmt::Method(m) => format!("method {}", self.names(m)),
                         AnalysisStmt::TimeStep(q) => format!("time step {}", self.q(q)),
+                        AnalysisStmt::Vary(v) => {
+                            let values = self.values(&v.values);
+                            let values = if v.bracketed {
+                                format!("[{values}]")
+                            } else {
+                                values
+                            };
+                            format!(
+                                "vary {} of {} {values}",
+                                self.s(v.parameter.span),
+                                self.s(v.target.span)
+                            )
+                        }
                         AnalysisStmt::Interaction(i) => self.interaction(i),
                         AnalysisStmt::Response { section, points } => {
                             let mut t = format!("response at {}", self.s(section.span));

@@ -361,6 +361,26 @@ fn analysis_stmt(p: P) -> AnalysisStmt {
             inner.next(); // `step`
             AnalysisStmt::TimeStep(quantity(inner.next().unwrap()))
         }
+        Rule::vary => {
+            let mut inner = args(p);
+            let parameter = name(inner.next().unwrap().into_inner().next().unwrap());
+            inner.next(); // `of`
+            let target = name(inner.next().unwrap());
+            let v = inner.next().unwrap();
+            let bracketed = v.as_rule() == Rule::bracketed;
+            let values = if bracketed {
+                let list = v.into_inner().next().unwrap();
+                Values::List(list.into_inner().map(quantity).collect())
+            } else {
+                values(v)
+            };
+            AnalysisStmt::Vary(Vary {
+                parameter,
+                target,
+                values,
+                bracketed,
+            })
+        }
         r => unreachable!("not an analysis statement: {r:?}"),
     }
 }
@@ -740,6 +760,10 @@ pub fn rule_name(rule: Rule) -> &'static str {
         Rule::k_points => "`points`",
         Rule::k_point | Rule::point_ref => "a point",
         Rule::k_time | Rule::time_step => "`time step`",
+        Rule::k_vary | Rule::vary => "`vary`",
+        Rule::k_of => "`of`",
+        Rule::vary_param => "`frequency`, `damping` or `mass`",
+        Rule::bracketed => "a list `[…, …]`",
         Rule::k_for | Rule::check_for => "`for`",
         Rule::k_by | Rule::check_by => "`by`",
         Rule::stat => "a statistic (`mean`, `sd`, `p95`, `max`)",

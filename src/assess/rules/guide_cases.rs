@@ -132,6 +132,7 @@ pub fn comfort(
             method,
             section: section.to_owned(),
             point: point.to_owned(),
+            variant: None,
         }),
     }
 }
