@@ -38,10 +38,33 @@ pub fn sheet(case: &CodeReport) -> String {
         escape(&case.load_model),
         escape(&code_table::inputs(case))
     );
-    let sheet = code_table::sheet(case);
-    out.push_str(
-        "<div class=\"tables\">\n<table class=\"results\">\n\
-         <caption>calculation sheet: accelerations in m/s²</caption>\n<thead><tr>",
+    out.push_str(&table(
+        "calculation sheet: accelerations in m/s²",
+        &code_table::sheet(case),
+    ));
+    out.push_str("<ul class=\"governing\">\n");
+    for line in code_table::governing(case) {
+        let _ = writeln!(out, "<li>governing {}</li>", escape(&line));
+    }
+    out.push_str("</ul>\n");
+    out
+}
+
+/// The caption of a case's coefficient chart.
+pub fn caption(case: &CodeReport) -> String {
+    format!(
+        "The guide's coefficient against frequency for <code>{}</code>, with each mode's \
+         frequency on the empty deck (dashed) and the loaded deck (solid): every line of the \
+         sheet reads the curve at its own frequency.",
+        escape(&case.case)
+    )
+}
+
+/// A table of cells as an HTML results table under `caption`.
+pub fn table(caption: &str, sheet: &code_table::SheetTable) -> String {
+    let mut out = format!(
+        "<div class=\"tables\">\n<table class=\"results\">\n<caption>{}</caption>\n<thead><tr>",
+        escape(caption)
     );
     let class = |a: &Align| match a {
         Align::Left => "",
@@ -58,20 +81,6 @@ pub fn sheet(case: &CodeReport) -> String {
         }
         out.push_str("</tr>\n");
     }
-    out.push_str("</tbody>\n</table>\n</div>\n<ul class=\"governing\">\n");
-    for line in code_table::governing(case) {
-        let _ = writeln!(out, "<li>governing {}</li>", escape(&line));
-    }
-    out.push_str("</ul>\n");
+    out.push_str("</tbody>\n</table>\n</div>\n");
     out
-}
-
-/// The caption of a case's coefficient chart.
-pub fn caption(case: &CodeReport) -> String {
-    format!(
-        "The guide's coefficient against frequency for <code>{}</code>, with each mode's \
-         frequency on the empty deck (dashed) and the loaded deck (solid): every line of the \
-         sheet reads the curve at its own frequency.",
-        escape(&case.case)
-    )
 }

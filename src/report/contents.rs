@@ -723,6 +723,9 @@ pub struct VariantReport {
     pub values: Vec<f64>,
     /// The values in words: `frequency of V2 3.042 Hz (−10 %)`.
     pub label: String,
+    /// Each parameter's value in words (`3.042 Hz (−10 %)`), for tables; not in the JSON.
+    #[serde(skip)]
+    pub shown: Vec<String>,
     pub nominal: bool,
     /// The verdict of this variant alone.
     pub verdict: Outcome,

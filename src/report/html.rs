@@ -35,6 +35,9 @@ pub fn render(report: &Report) -> String {
     page.header(report);
     page.warnings(report);
     page.outcomes(report);
+    if let Some(v) = &report.variation {
+        page.variation(v);
+    }
     page.bridge(report);
     page.walkers(report);
     page.sweeps(report);
@@ -640,6 +643,55 @@ impl Page {
             self.push(&super::code_html::sheet(case));
             let caption = super::code_html::caption(case);
             self.figure(plot::coefficient::figure(case), plot::WIDTH, &caption);
+        }
+        self.push("</section>\n");
+    }
+
+    /// The parameter study: its tables, then the response against each varied parameter per
+    /// point and method, every load case in one figure with the checks' limits.
+    fn variation(&mut self, v: &VariationReport) {
+        self.push(
+            "<section id=\"variation\">\n<h2>Parameter study</h2>\n<p>Every load case runs on every \
+             variant; each check's result above is its governing variant's, and the verdict is the \
+             worst over the variants. Every variant walks the same crowds (common random numbers), \
+             so the differences between variants are the parameters' effect, not Monte Carlo \
+             noise. The load cases' details below are the nominal variant's.</p>\n",
+        );
+        for (caption, sheet) in super::variation::tables(v) {
+            self.push(&super::code_html::table(&caption, &sheet));
+        }
+        for axis in 0..v.parameters.len() {
+            if plot::variation::slice(v, axis).len() < 2 {
+                continue;
+            }
+            let mut groups: Vec<(Method, &str, &str)> = Vec::new();
+            for r in &v.responses {
+                let key = (r.method, r.section.as_str(), r.point.as_str());
+                if !groups.contains(&key) {
+                    groups.push(key);
+                }
+            }
+            for (method, section, point) in groups {
+                let series: Vec<&VariedResponse> = (v.responses.iter())
+                    .filter(|r| {
+                        (r.method, r.section.as_str(), r.point.as_str()) == (method, section, point)
+                    })
+                    .collect();
+                let others = if v.parameters.len() > 1 {
+                    ", the other parameters at their nominal values"
+                } else {
+                    ""
+                };
+                let caption = format!(
+                    "Peak acceleration at {section} {point} by the {method} method against the {}{others}; the dashed grey line is the nominal value, the black lines the checks' limits.",
+                    v.parameters[axis].parameter
+                );
+                self.figure(
+                    plot::variation::responses(v, axis, &series),
+                    plot::WIDTH,
+                    &escape(&caption),
+                );
+            }
         }
         self.push("</section>\n");
     }

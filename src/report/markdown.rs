@@ -134,6 +134,9 @@ pub fn render(report: &Report) -> String {
         }
         out.push('\n');
     }
+    if let Some(v) = &report.variation {
+        out.push_str(&variation(v));
+    }
     out.push_str(&walkers(report));
     out.push_str(&crowds(report));
     out.push_str(&attached(report));
@@ -180,23 +183,7 @@ fn code_sheet(case: &CodeReport) -> String {
         cell(&case.load_model)
     );
     let _ = writeln!(out, "{}\n", cell(&super::code_table::inputs(case)));
-    let sheet = super::code_table::sheet(case);
-    let heads: Vec<String> = sheet.columns.iter().map(|(h, _)| cell(h)).collect();
-    let aligns: Vec<&str> = sheet
-        .columns
-        .iter()
-        .map(|(_, a)| match a {
-            super::table::Align::Left => "---",
-            super::table::Align::Right => "---:",
-        })
-        .collect();
-    let _ = writeln!(out, "| {} |", heads.join(" | "));
-    let _ = writeln!(out, "|{}|", aligns.join("|"));
-    for row in &sheet.rows {
-        let cells: Vec<String> = row.iter().map(|c| cell(c)).collect();
-        let _ = writeln!(out, "| {} |", cells.join(" | "));
-    }
-    out.push('\n');
+    out.push_str(&sheet_table(&super::code_table::sheet(case)));
     for line in super::code_table::governing(case) {
         let _ = writeln!(out, "Governing: {}  ", cell(&line));
     }
@@ -333,5 +320,37 @@ fn attached(report: &Report) -> String {
         }
     }
     out.push_str("\n</details>\n\n");
+    out
+}
+
+/// A table of cells as a Markdown table, followed by a blank line.
+fn sheet_table(sheet: &super::code_table::SheetTable) -> String {
+    let mut out = String::new();
+    let heads: Vec<String> = sheet.columns.iter().map(|(h, _)| cell(h)).collect();
+    let aligns: Vec<&str> = sheet
+        .columns
+        .iter()
+        .map(|(_, a)| match a {
+            super::table::Align::Left => "---",
+            super::table::Align::Right => "---:",
+        })
+        .collect();
+    let _ = writeln!(out, "| {} |", heads.join(" | "));
+    let _ = writeln!(out, "|{}|", aligns.join("|"));
+    for row in &sheet.rows {
+        let cells: Vec<String> = row.iter().map(|c| cell(c)).collect();
+        let _ = writeln!(out, "| {} |", cells.join(" | "));
+    }
+    out.push('\n');
+    out
+}
+
+/// The parameter study's tables.
+fn variation(v: &VariationReport) -> String {
+    let mut out = String::from("### Parameter study\n\n");
+    for (caption, sheet) in super::variation::tables(v) {
+        let _ = writeln!(out, "{}:\n", cell(&caption));
+        out.push_str(&sheet_table(&sheet));
+    }
     out
 }

@@ -41,8 +41,29 @@ pub fn render(report: &Report, styled: bool) -> String {
             out.push_str(&code_sheet(code));
         }
     }
+    if let Some(v) = &report.variation {
+        out.push_str(&variation(v));
+    }
     out.push_str(&outcomes(report, styled));
     out.push_str(&provenance(&report.provenance));
+    out
+}
+
+/// The parameter study's tables, before the checks (which name their governing variants).
+fn variation(v: &VariationReport) -> String {
+    let mut out = String::from(
+        "
+parameter study
+",
+    );
+    for (caption, sheet) in super::variation::tables(v) {
+        let mut table = Table::new(sheet.columns);
+        for row in sheet.rows {
+            table.row(row);
+        }
+        let _ = writeln!(out, "  {caption}");
+        out.push_str(&table.render(2));
+    }
     out
 }
 

@@ -1,12 +1,19 @@
 //! The report of a parameter study: its variants, every response per variant beside the
 //! checks' limits, and every check per variant with its governing variant.
 
+use super::code_table::SheetTable;
 use super::contents::*;
+use super::numbers::sig;
 use super::ordered::round;
+use super::table::Align;
 use crate::assess::Assessment;
 use crate::assess::observations::{Observation, Value};
+use crate::assess::outcome::Outcome;
 use crate::assess::variants::Governed;
-use crate::model::{Metric, Parameter, Scenario, Stat};
+use crate::model::{Metric, Op, Parameter, Scenario, Stat};
+
+/// Significant digits of the tables' numbers.
+const DIGITS: i32 = 4;
 
 /// The variants' values in words, in variant order: `frequency of V2 3.042 Hz (−10 %),
 /// damping of V2 1 %`.
@@ -58,6 +65,9 @@ pub fn build(
                     .map(|(axis, step)| round(axis.values[step]))
                     .collect(),
                 label: labels[v].clone(),
+                shown: (study.analysis.variation.iter().zip(study.variant_steps(v)))
+                    .map(|(axis, step)| axis.label(step))
+                    .collect(),
                 nominal: v == nominal,
                 verdict: variants[v].1.verdict.outcome,
             }
@@ -167,4 +177,130 @@ fn checks(
             governing: governed.checks[i],
         })
         .collect()
+}
+
+/// The study as tables of cells, which the text, Markdown and HTML reports lay out each in
+/// their own way: the variants, each check per variant, and each response per variant.
+pub fn tables(v: &VariationReport) -> Vec<(String, SheetTable)> {
+    let mark = |i: usize| {
+        if i == v.nominal {
+            format!("{i} (nominal)")
+        } else {
+            i.to_string()
+        }
+    };
+    let word = |o: Outcome| match o {
+        Outcome::Pass => "pass",
+        Outcome::Fail => "fail",
+        Outcome::Inconclusive | Outcome::Info => "inconclusive",
+    };
+    let mut variants = SheetTable {
+        columns: std::iter::once(("variant".to_owned(), Align::Left))
+            .chain(
+                v.parameters
+                    .iter()
+                    .map(|p| (p.parameter.clone(), Align::Left)),
+            )
+            .chain([("verdict".to_owned(), Align::Left)])
+            .collect(),
+        rows: Vec::new(),
+    };
+    for variant in &v.variants {
+        let mut row = vec![mark(variant.index)];
+        row.extend(variant.shown.iter().cloned());
+        row.push(word(variant.verdict).to_owned());
+        variants.rows.push(row);
+    }
+    let mut checks = SheetTable {
+        columns: vec![
+            ("check".into(), Align::Left),
+            ("variant".into(), Align::Left),
+            ("value".into(), Align::Right),
+            ("limit".into(), Align::Right),
+            ("margin".into(), Align::Right),
+            ("outcome".into(), Align::Left),
+        ],
+        rows: Vec::new(),
+    };
+    for c in &v.checks {
+        for i in 0..v.variants.len() {
+            checks.rows.push(vec![
+                if i == 0 {
+                    c.check.clone()
+                } else {
+                    String::new()
+                },
+                mark(i),
+                c.values[i].map_or("—".into(), |x| sig(x, DIGITS)),
+                format!("{} {} {}", op(c.op), sig(c.limit, DIGITS), c.unit),
+                c.margins_percent[i].map_or("—".into(), |m| format!("{m:.0} %")),
+                if i == c.governing {
+                    format!("{} ◀ governing", word(c.outcomes[i]))
+                } else {
+                    word(c.outcomes[i]).to_owned()
+                },
+            ]);
+        }
+    }
+    let mut responses = SheetTable {
+        columns: [
+            ("case".to_owned(), Align::Left),
+            ("method".into(), Align::Left),
+            ("point".into(), Align::Left),
+        ]
+        .into_iter()
+        .chain((0..v.variants.len()).map(|i| {
+            let head = if i == v.nominal {
+                format!("{i}*")
+            } else {
+                i.to_string()
+            };
+            (head, Align::Right)
+        }))
+        .chain([
+            ("governing".to_owned(), Align::Right),
+            ("limits".to_owned(), Align::Left),
+        ])
+        .collect(),
+        rows: Vec::new(),
+    };
+    for r in &v.responses {
+        let case = match r.stat {
+            Some(stat) => format!("{} ({} of the worst density)", r.case, stat.keyword()),
+            None => r.case.clone(),
+        };
+        let mut row = vec![
+            case,
+            r.method.to_string(),
+            format!("{} {}", r.section, r.point),
+        ];
+        row.extend(
+            r.values
+                .iter()
+                .map(|x| x.map_or("—".into(), |x| sig(x, DIGITS))),
+        );
+        row.push(r.governing.map_or("—".into(), |g| g.to_string()));
+        let limits: Vec<String> = (r.limits.iter())
+            .map(|l| format!("{} {} {}", l.stat.keyword(), op(l.op), sig(l.limit, DIGITS)))
+            .collect();
+        row.push(limits.join(", "));
+        responses.rows.push(row);
+    }
+    vec![
+        ("variants: every load case runs on each (* the nominal one)".into(), variants),
+        ("each check at every variant: its result is the governing variant's".into(), checks),
+        (
+            "peak acceleration, m/s², per variant (columns): a sweep's largest over its offsets, a crowd's largest mean over its densities".into(),
+            responses,
+        ),
+    ]
+}
+
+fn op(op: Op) -> &'static str {
+    match op {
+        Op::Lt => "<",
+        Op::Le => "≤",
+        Op::Gt => ">",
+        Op::Ge => "≥",
+    }
 }

@@ -18,6 +18,7 @@ pub mod limits;
 pub mod modes;
 mod style;
 pub mod sweep;
+pub mod variation;
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::{CoordTranslate, Shift};
