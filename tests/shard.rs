@@ -56,7 +56,28 @@ fn read(path: PathBuf) -> Vec<u8> {
 #[test]
 fn merged_shards_report_byte_for_byte_what_one_machine_does() {
     let dir = study();
-    let dir = dir.path();
+    // 2 densities × 3 runs and the walker: 7 jobs, so 7 shards hold one each.
+    merges_to_the_one_machine_reports(dir.path(), &[1, 2, 3, 7]);
+}
+
+#[test]
+fn a_parameter_study_merges_byte_for_byte_for_any_shard_count() {
+    // Three frequencies × (2 densities × 3 runs and the walker): 21 jobs, grouped by variant
+    // and case in the parts and in the merge.
+    let dir = tempfile::tempdir().unwrap();
+    write_study(dir.path(), |text| {
+        text.replace(
+            "  response at S10 points A, G, C\n",
+            "  response at S10 points A, G, C\n  vary frequency of V1 -5 % to +5 % step 5 %\n",
+        )
+    });
+    merges_to_the_one_machine_reports(dir.path(), &[1, 3, 7]);
+    let json = String::from_utf8(read(dir.path().join("whole/study.json"))).unwrap();
+    assert!(json.contains("\"variation\""), "the study reports its variants");
+}
+
+/// `study.fbs` in `dir` run on one machine and as `counts` shards merged: the same bytes.
+fn merges_to_the_one_machine_reports(dir: &Path, counts: &[usize]) {
     let formats = "json,html,markdown,text";
     let whole = fbs(
         dir,
@@ -73,9 +94,8 @@ fn merged_shards_report_byte_for_byte_what_one_machine_does() {
     );
     let status = whole.status.code();
     assert!(matches!(status, Some(0 | 1)), "{}", stderr(&whole));
-    // 2 densities × 3 runs and the walker: 7 jobs, so 7 shards hold one each. The shards of
-    // three run on one thread each, the others on two: no difference either.
-    for n in [1, 2, 3, 7] {
+    // The shards of three run on one thread each, the others on two: no difference either.
+    for &n in counts {
         let parts_dir = format!("parts-{n}");
         let threads = if n == 3 { "1" } else { "2" };
         let mut parts = Vec::new();
