@@ -73,7 +73,10 @@ fn a_parameter_study_merges_byte_for_byte_for_any_shard_count() {
     });
     merges_to_the_one_machine_reports(dir.path(), &[1, 3, 7]);
     let json = String::from_utf8(read(dir.path().join("whole/study.json"))).unwrap();
-    assert!(json.contains("\"variation\""), "the study reports its variants");
+    assert!(
+        json.contains("\"variation\""),
+        "the study reports its variants"
+    );
 }
 
 /// `study.fbs` in `dir` run on one machine and as `counts` shards merged: the same bytes.

@@ -12,7 +12,8 @@ use fbs::source::Sources;
 const SPAN: &str = include_str!("../scenarios/simply-supported.fbs");
 
 fn load(text: &str) -> fbs::diag::Warned<fbs::Loaded> {
-    fbs::check(Sources::in_memory("study.fbs", text)).unwrap_or_else(|f| panic!("{}", f.render(Style::Plain)))
+    fbs::check(Sources::in_memory("study.fbs", text))
+        .unwrap_or_else(|f| panic!("{}", f.render(Style::Plain)))
 }
 
 /// The simply supported span with only its resonant walker `centre`, and `extra` in analysis.
@@ -20,7 +21,10 @@ fn span(analysis_extra: &str) -> String {
     let start = SPAN.find("pedestrian edge").unwrap();
     let end = SPAN.find("analysis {").unwrap();
     let text = format!("{}{}", &SPAN[..start], &SPAN[end..]);
-    text.replace("  time step 5 ms\n", &format!("  time step 5 ms\n{analysis_extra}"))
+    text.replace(
+        "  time step 5 ms\n",
+        &format!("  time step 5 ms\n{analysis_extra}"),
+    )
 }
 
 fn outputs(scenario: &Checked<Scenario>) -> Vec<(usize, JobOutput)> {
@@ -42,7 +46,10 @@ fn a_frequency_variant_is_the_scenario_with_that_frequency_bit_for_bit() {
         // `{f}` is the shortest text that reads back to the same bits.
         let edited = load(&span("").replace("frequency 2.0 Hz", &format!("frequency {f} Hz")));
         assert_eq!(edited.scenario.modes[0].frequency, f);
-        let expected: Vec<JobOutput> = outputs(&edited.scenario).into_iter().map(|(_, o)| o).collect();
+        let expected: Vec<JobOutput> = outputs(&edited.scenario)
+            .into_iter()
+            .map(|(_, o)| o)
+            .collect();
         let got: Vec<JobOutput> = (varied.iter())
             .filter(|(v, _)| *v == variant)
             .map(|(_, o)| o.clone())
@@ -55,7 +62,8 @@ fn a_frequency_variant_is_the_scenario_with_that_frequency_bit_for_bit() {
 
 #[test]
 fn the_nominal_variant_is_the_unvaried_run_and_its_report_the_unvaried_one() {
-    let text = span("  vary frequency of V1 -5 % to +5 % step 5 %\n  vary damping of V1 [0.5 %, 2 %]\n");
+    let text =
+        span("  vary frequency of V1 -5 % to +5 % step 5 %\n  vary damping of V1 [0.5 %, 2 %]\n");
     let study = load(&text);
     let plain = load(&span(""));
     // 3 frequencies × (0.5 %, 1 % added as the nominal, 2 %).
@@ -66,7 +74,10 @@ fn the_nominal_variant_is_the_unvaried_run_and_its_report_the_unvaried_one() {
         .filter(|(v, _)| *v == nominal)
         .map(|(_, o)| o)
         .collect();
-    let expected: Vec<JobOutput> = outputs(&plain.scenario).into_iter().map(|(_, o)| o).collect();
+    let expected: Vec<JobOutput> = outputs(&plain.scenario)
+        .into_iter()
+        .map(|(_, o)| o)
+        .collect();
     assert_eq!(got, expected);
     let report = |loaded: &fbs::diag::Warned<fbs::Loaded>| {
         let layers = [pipeline::scenario_layer(&loaded.scenario.rules)];
@@ -89,10 +100,8 @@ fn a_damping_variant_scales_the_resonant_closed_form_as_one_over_damping() {
     // Sétra's class I crowd: N_eq = 1.85 √N does not depend on ξ, so the steady resonant
     // acceleration a = F / (2 ξ M) (Sétra/AFGC 2006 §2.5) is exactly inversely proportional
     // to the damping ratio.
-    let text = span("  vary damping of V1 0.5 %, 1 %, 2 %, 4 %\n").replace(
-        "analysis {",
-        "code dense { setra class I }\n\nanalysis {",
-    );
+    let text = span("  vary damping of V1 0.5 %, 1 %, 2 %, 4 %\n")
+        .replace("analysis {", "code dense { setra class I }\n\nanalysis {");
     let study = load(&text);
     let layers = [pipeline::scenario_layer(&study.scenario.rules)];
     let report = pipeline::run("study", &study, &layers, Options::default()).unwrap();
@@ -103,7 +112,12 @@ fn a_damping_variant_scales_the_resonant_closed_form_as_one_over_damping() {
         let a: Vec<f64> = r.values.iter().map(|x| x.unwrap()).collect();
         for (k, xi) in [0.005, 0.01, 0.02, 0.04].iter().enumerate() {
             let expected = a[0] * 0.005 / xi;
-            assert!((a[k] - expected).abs() <= 1e-5 * expected, "{} {}: {a:?}", r.method, r.point);
+            assert!(
+                (a[k] - expected).abs() <= 1e-5 * expected,
+                "{} {}: {a:?}",
+                r.method,
+                r.point
+            );
         }
         assert_eq!(r.governing, Some(0), "the least damping governs");
     }
@@ -123,7 +137,11 @@ fn the_bumerang_frequency_study_reports_its_governing_variants_and_draws_them() 
     // Each check's result is its worst variant's, named in its place.
     for (check, varied) in report.checks.iter().zip(&v.checks) {
         let worst = (0..9)
-            .max_by(|&a, &b| varied.values[a].unwrap().total_cmp(&varied.values[b].unwrap()))
+            .max_by(|&a, &b| {
+                varied.values[a]
+                    .unwrap()
+                    .total_cmp(&varied.values[b].unwrap())
+            })
             .unwrap();
         assert_eq!(varied.governing, worst, "{}", check.name);
         assert_eq!(check.value, varied.values[worst]);

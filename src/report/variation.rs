@@ -281,7 +281,10 @@ pub fn tables(v: &VariationReport) -> Vec<(String, SheetTable)> {
         );
         row.push(r.governing.map_or("—".into(), |g| g.to_string()));
         let limits: Vec<String> = (r.limits.iter())
-            .map(|l| format!("{} {} {}", l.stat.keyword(), op(l.op), sig(l.limit, DIGITS)))
+            .map(|l| match r.stat {
+                Some(_) => format!("{} {} {}", l.stat.keyword(), op(l.op), sig(l.limit, DIGITS)),
+                None => format!("{} {}", op(l.op), sig(l.limit, DIGITS)),
+            })
             .collect();
         row.push(limits.join(", "));
         responses.rows.push(row);
