@@ -38,7 +38,7 @@ pub fn check(
             }
             // Checked with the load cases it applies to (`model::scenario`).
             AnalysisStmt::Interaction(_) => {}
-            AnalysisStmt::Vary(v) => vary.push((v, stmt.span)),
+            AnalysisStmt::Vary(v) => vary.push((v.as_ref(), stmt.span)),
         }
     }
     let methods = match method.get() {

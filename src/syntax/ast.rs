@@ -273,7 +273,7 @@ pub enum AnalysisStmt {
     },
     TimeStep(Quantity),
     Interaction(Interaction),
-    Vary(Vary),
+    Vary(Box<Vary>),
 }
 
 /// `vary PARAMETER of TARGET VALUES`: one axis of a parameter study.

@@ -374,12 +374,12 @@ fn analysis_stmt(p: P) -> AnalysisStmt {
             } else {
                 values(v)
             };
-            AnalysisStmt::Vary(Vary {
+            AnalysisStmt::Vary(Box::new(Vary {
                 parameter,
                 target,
                 values,
                 bracketed,
-            })
+            }))
         }
         r => unreachable!("not an analysis statement: {r:?}"),
     }

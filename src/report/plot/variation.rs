@@ -16,7 +16,7 @@ const RIGHT: u32 = 44;
 fn look(i: usize) -> Look {
     let colours = [BLUE, VERMILLION, PURPLE, INK, GREY];
     let colour = colours[i % colours.len()];
-    if (i / colours.len()) % 2 == 0 {
+    if (i / colours.len()).is_multiple_of(2) {
         Look::solid(colour)
     } else {
         Look::dashed(colour)
