@@ -133,6 +133,8 @@ pub fn run_with(
 
 /// The results of a scenario from its jobs' outputs in job order: [`merge`]d, then the sheet
 /// of every declared design-code case (computed from the scenario alone, needing no job).
+/// For a parameter study, call it per variant with that variant's scenario and outputs
+/// (`pipeline::finish` does).
 pub fn results_of(
     scenario: &Checked<Scenario>,
     outputs: Vec<JobOutput>,
@@ -150,11 +152,16 @@ pub fn outputs(
     control: Control,
 ) -> Result<Vec<JobOutput>, SolveError> {
     let cancelled = || control.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    // Each variant of a parameter study as a scenario of its own, made once.
+    let variants: Vec<Checked<Scenario>> = (0..scenario.variant_count())
+        .map(|v| scenario.variant(v))
+        .collect();
     let work: Vec<f64> = jobs.iter().map(|job| job.work(scenario)).collect();
     let total = work.iter().sum();
     // Jobs and work finished so far, updated together.
     let finished = Mutex::new((0, 0.0));
     let drawn = Mutex::new(Drawn::new(scenario.cases.len()));
+    let nominal = scenario.nominal_variant();
     let mut outputs: Vec<Result<JobOutput, SolveError>> = jobs
         .par_iter()
         .enumerate()
@@ -165,13 +172,20 @@ pub fn outputs(
             }
             let out = match job {
                 Job::Walker(walker) => {
-                    run_walker_recording(scenario, walker, control.cancel, |peak| {
-                        match control.record {
-                            Record::None => Keep::No,
-                            Record::All => Keep::Yes,
-                            Record::Drawn => lock(&drawn).offer(walker.case, peak, index),
-                        }
-                    })
+                    run_walker_recording(
+                        &variants[walker.variant],
+                        walker,
+                        control.cancel,
+                        |peak| {
+                            match control.record {
+                                Record::None => Keep::No,
+                                Record::All => Keep::Yes,
+                                // The report draws the nominal variant's histories only.
+                                Record::Drawn if walker.variant != nominal => Keep::No,
+                                Record::Drawn => lock(&drawn).offer(walker.case, peak, index),
+                            }
+                        },
+                    )
                     .map(|(mut result, kept)| {
                         match (control.record, kept) {
                             (Record::Drawn, Some(histories)) => {
@@ -183,7 +197,7 @@ pub fn outputs(
                         JobOutput::Walker(result)
                     })
                 }
-                Job::Crowd(_) => run_job_with(scenario, job, control.cancel),
+                Job::Crowd(_) => run_job_with(&variants[job.variant()], job, control.cancel),
             };
             if let Some(progress) = control.progress {
                 let mut f = lock(&finished);
@@ -330,7 +344,8 @@ fn keep_drawn(outputs: &mut [JobOutput]) {
     }
 }
 
-/// Executes one job.
+/// Executes one job on `scenario` as it is (for a job of a parameter study's variant, pass
+/// that variant's scenario, [`Checked::variant`]).
 pub fn run_job(scenario: &Checked<Scenario>, job: &Job) -> Result<JobOutput, SolveError> {
     run_job_with(scenario, job, None)
 }
