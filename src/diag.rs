@@ -128,6 +128,8 @@ pub enum Code {
     Uncalibrated,
     /// E180: a scenario whose estimated work or memory exceeds the budget.
     OverBudget,
+    /// E181: `fbs run --trace` names a density or run that the scenario's crowds do not have.
+    NoTrace,
     /// N100: no `method`: every method runs.
     DefaultMethods,
     /// N101: no `response`: the section where the first mode's |φ_w| is largest, points A, G, C.
@@ -141,7 +143,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 59] = [
+    pub const ALL: [Code; 60] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -196,6 +198,7 @@ impl Code {
         Code::ShapeScales,
         Code::Uncalibrated,
         Code::OverBudget,
+        Code::NoTrace,
         Code::DefaultMethods,
         Code::DefaultResponse,
         Code::DefaultPoints,
@@ -260,6 +263,7 @@ impl Code {
             Code::ShapeScales => "W108",
             Code::Uncalibrated => "W109",
             Code::OverBudget => "E180",
+            Code::NoTrace => "E181",
             Code::DefaultMethods => "N100",
             Code::DefaultResponse => "N101",
             Code::DefaultPoints => "N102",

@@ -39,6 +39,7 @@ pub mod catalogue;
 pub mod cli;
 pub mod config;
 pub mod diag;
+pub mod export;
 mod load;
 pub mod lsp;
 pub mod model;

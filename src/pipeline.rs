@@ -129,7 +129,7 @@ pub fn finish(
 
 /// The commit fbs was built from, as `git describe` gave it at compile time; `None` for a
 /// build from a source archive.
-fn commit() -> Option<String> {
+pub fn commit() -> Option<String> {
     let described: &str = git_version::git_version!(
         args = ["--always", "--dirty=-modified", "--abbrev=12"],
         fallback = ""

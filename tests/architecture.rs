@@ -69,6 +69,10 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("shard", &["vocab", "catalogue", "model", "plan", "solve"]),
     (
+        "export",
+        &["source", "diag", "syntax", "model", "load", "plan", "solve"],
+    ),
+    (
         "cli",
         &[
             "source",
@@ -88,6 +92,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "pipeline",
             "budget",
             "shard",
+            "export",
         ],
     ),
 ];

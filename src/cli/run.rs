@@ -14,11 +14,13 @@ use super::{Exit, default_threads, report, style, write_atomically};
 use crate::assess::outcome::Outcome;
 use crate::catalogue::{self, selection::Layer};
 use crate::config::{self, Config};
-use crate::diag::Warned;
-use crate::plan::Shard;
+use crate::diag::{self, Warned};
+use crate::export::{self, TraceSpec};
+use crate::plan::{Job, Shard};
 use crate::report::{self as reports, Format, Report};
 use crate::shard::{self as shards, Study};
 use crate::solve::{Control, Progress, SolveError};
+use crate::source::SourceId;
 use crate::{Loaded, budget, pipeline};
 
 #[derive(Debug, Args)]
@@ -62,6 +64,19 @@ pub struct RunArgs {
     /// of N completions
     #[arg(long, value_name = "K/N|auto|auto/N", conflicts_with = "format")]
     shard: Option<ShardSpec>,
+    /// Also write the time histories behind each report as CSV files in DIR/NAME/, one folder
+    /// per load case and job (each offset of a sweep, the traced crowd realisation):
+    /// `accel-METHOD-SECTION-POINT.csv` (time_s, accel_m_s2) per method and response point,
+    /// `footsteps.csv` (time_s, pedestrian, station_m, offset_m, force_amplitude_n, arm_m,
+    /// pacing_hz, contact_s) and, for crowds, `trajectories.csv` (time_s, pedestrian,
+    /// station_m, offset_m, speed_m_s); offsets are from the centreline, arms from G. Each file
+    /// opens with `#` lines: fbs version, scenario SHA-256, case, method, point, units
+    #[arg(long, value_name = "DIR", conflicts_with = "shard")]
+    export: Option<PathBuf>,
+    /// With `--export`: the crowd realisation to export, run K (from 1) at density D ped/m²
+    /// of every crowd that studies it; without it, crowds export nothing
+    #[arg(long, value_name = "density=D,run=K", requires = "export")]
+    trace: Option<TraceSpec>,
     /// Run scenarios whose estimated work or memory exceeds the budget (E180) anyway; also
     /// `allow-large = true` under `[run]` in fbs.toml
     #[arg(long)]
@@ -84,6 +99,8 @@ struct Planned {
     layers: Vec<Layer>,
     formats: Vec<Format>,
     out: Option<PathBuf>,
+    /// With `--export`: its folder and the jobs to trace.
+    export: Option<(PathBuf, Vec<Job>)>,
 }
 
 pub fn run(args: &RunArgs) -> Exit {
@@ -195,9 +212,54 @@ pub fn run(args: &RunArgs) -> Exit {
             exit = exit.max(Exit::Internal);
             continue;
         }
+        if let Some((dir, jobs)) = &p.export {
+            let scenario = pipeline::as_run(&p.loaded, options);
+            let written = export::files(
+                &p.name,
+                &p.loaded,
+                &scenario,
+                jobs,
+                pipeline::commit().as_deref(),
+            )
+            .map_err(|e| failed(p, e, "export"))
+            .and_then(|files| write_export(dir, &files));
+            match written {
+                Ok(()) => {}
+                Err(Exit::Interrupted) => return Exit::Interrupted,
+                Err(e) => {
+                    exit = exit.max(e);
+                    continue;
+                }
+            }
+        }
         exit = exit.max(verdict_exit(&report));
     }
     exit
+}
+
+/// Writes the export's files into `dir`, each atomically, and says where they went.
+fn write_export(dir: &Path, files: &[export::File]) -> Result<(), Exit> {
+    for file in files {
+        let target = dir.join(&file.path);
+        let written = target
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| write_atomically(&target, &file.text))
+            .map_err(|e| annotate(e, &target));
+        if let Err(e) = written {
+            eprintln!("error: {e}");
+            return Err(Exit::Internal);
+        }
+    }
+    if let Some(first) = files.first() {
+        let folder = first.path.split('/').next().unwrap_or_default();
+        eprintln!(
+            "exported {} files into {}",
+            files.len(),
+            dir.join(folder).display()
+        );
+    }
+    Ok(())
 }
 
 /// 0 for a pass, 1 for a fail or an inconclusive verdict.
@@ -333,12 +395,37 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
             config.formats.clone().unwrap_or_else(|| vec![Format::Text])
         };
         let out = args.out.clone().or(config.out);
+        let export = match &args.export {
+            None => None,
+            Some(dir) => {
+                let options = pipeline::Options {
+                    max_runs: args.runs.map(NonZeroU32::get),
+                };
+                match export::jobs(&loaded, &pipeline::as_run(&loaded, options), args.trace) {
+                    Ok(jobs) => Some((dir.clone(), jobs)),
+                    Err(e) => {
+                        let text = match e.span {
+                            Some(span) => diag::render(
+                                &[e.problem.at(SourceId::SCENARIO, span)],
+                                &loaded.sources,
+                                style(),
+                            ),
+                            None => e.problem.unplaced(),
+                        };
+                        eprint!("{text}");
+                        failed = true;
+                        continue;
+                    }
+                }
+            }
+        };
         planned.push(Planned {
             loaded,
             name,
             layers,
             formats,
             out,
+            export,
         });
     }
     if failed {
@@ -360,8 +447,25 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
                 }
             }
         }
+        if let Some((dir, _)) = &mut p.export {
+            match usable_folder(dir) {
+                Ok(canonical) => *dir = canonical,
+                Err(e) => {
+                    eprintln!(
+                        "error: cannot export into `{}`: {e}\n  help: give `--export` a folder you can write, or one that does not exist yet",
+                        dir.display()
+                    );
+                    failed = true;
+                }
+            }
+        }
     }
-    failed |= clashing_outputs(&planned);
+    failed |= clashing_outputs(&planned, |p| p.out.as_deref(), "reports");
+    failed |= clashing_outputs(
+        &planned,
+        |p| p.export.as_ref().map(|e| e.0.as_path()),
+        "exports",
+    );
     (!failed).then_some(planned)
 }
 
@@ -415,18 +519,23 @@ pub(super) fn dedup(formats: &[Format]) -> Vec<Format> {
     out
 }
 
-/// Two scenarios that would write the same report file: an error before anything runs.
-fn clashing_outputs(planned: &[Planned]) -> bool {
+/// Two scenarios that would write the same report file or export folder (`what`, in the
+/// folder `dir` gives): an error before anything runs.
+fn clashing_outputs(
+    planned: &[Planned],
+    dir: impl Fn(&Planned) -> Option<&Path>,
+    what: &str,
+) -> bool {
     let mut seen: Vec<(PathBuf, &str)> = Vec::new();
     let mut clash = false;
     for p in planned {
-        let Some(dir) = &p.out else { continue };
+        let Some(dir) = dir(p) else { continue };
         let target = dir.join(&p.name);
         let scenario = p.loaded.sources.scenario().name.as_str();
         if let Some((_, first)) = seen.iter().find(|(t, _)| *t == target) {
             eprintln!(
-                "error: `{first}` and `{scenario}` would both write their reports as `{}`\n  \
-                 help: rename one of the scenarios, or run them with different `--out` folders",
+                "error: `{first}` and `{scenario}` would both write their {what} as `{}`\n  \
+                 help: rename one of the scenarios, or run them with different output folders",
                 target.display()
             );
             clash = true;

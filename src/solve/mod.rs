@@ -19,6 +19,7 @@ pub mod metrics;
 pub mod modal;
 pub mod results;
 pub mod sdof;
+pub mod trace;
 pub mod walk;
 
 #[cfg(test)]
@@ -55,6 +56,12 @@ pub enum SolveError {
     /// A crowd realisation failed (a diverging simulation names its job).
     #[error(transparent)]
     Crowd(#[from] crowd_study::JobError),
+    /// A crowd realisation asked for by [`trace::trace`] diverged, so it has no trace.
+    #[error("crowd realisation ({job}) diverged: {why}")]
+    Diverged {
+        job: crowd_study::JobId,
+        why: String,
+    },
     /// The run was cancelled (Ctrl-C) before every job was done.
     #[error("cancelled")]
     Cancelled,
@@ -208,6 +215,15 @@ pub fn merge(scenario: &Scenario, outputs: Vec<JobOutput>) -> Vec<JobResult> {
 }
 
 fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, SolveError> {
+    Ok(walker_response(scenario, job)?.0)
+}
+
+/// A walker's result, with its footfalls and the frameworks' [`Solved`] response that
+/// [`trace`] exports.
+fn walker_response(
+    scenario: &Scenario,
+    job: &WalkerJob,
+) -> Result<(WalkerResult, walk::Walk, frameworks::Solved), SolveError> {
     let LoadCase::Pedestrian(walker) = &scenario.cases[job.case] else {
         unreachable!("the planner makes walker jobs of pedestrian cases only")
     };
@@ -236,7 +252,7 @@ fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, Solv
                 source: Box::new(e),
             }
         })?;
-    Ok(WalkerResult {
+    let result = WalkerResult {
         case: job.case,
         name: walker.name.clone(),
         offset: job.offset,
@@ -250,7 +266,8 @@ fn run_walker(scenario: &Scenario, job: &WalkerJob) -> Result<WalkerResult, Solv
         duration: walk.duration,
         histories: solved.histories(),
         profiles: solved.profiles(deck, &scenario.modes, &scenario.analysis),
-        analysed: solved.analysed,
+        analysed: solved.analysed.clone(),
         attached: attached.map(Box::new),
-    })
+    };
+    Ok((result, walk, solved))
 }

@@ -20,7 +20,7 @@ pub mod realisation;
 pub mod seed;
 pub mod stats;
 
-pub use realisation::{Realisation, Record, Window, realise, realise_with};
+pub use realisation::{Realisation, Record, Tracks, Window, realise, realise_with};
 pub use seed::JobId;
 
 use std::sync::atomic::AtomicBool;
@@ -33,7 +33,7 @@ use crate::solve::SolveError;
 use crate::solve::attached::human::WalkingHuman;
 use crate::solve::attached::{Attachments, jobs};
 use crate::solve::crowd::{CrowdError, Population, SfmParams, Walls};
-use crate::solve::frameworks::{self, Start, compare_factors_with_coupled};
+use crate::solve::frameworks::{self, Solved, Start, compare_factors_with_coupled};
 use crate::solve::grid::TimeGrid;
 use crate::solve::results::{
     AttachedResult, CrowdResult, DamperPeaks, DensityResult, EffectiveMode, MethodResult, Metrics,
@@ -86,6 +86,30 @@ pub fn run(
     params: &SfmParams,
     cancel: Option<&AtomicBool>,
 ) -> Result<CrowdRun, SolveError> {
+    let record = Record {
+        footfalls: true,
+        tracks: false,
+        cancel,
+    };
+    Ok(respond(scenario, job, params, record)?.run)
+}
+
+/// One realisation as [`run`] gives it, with what the frameworks and the simulator kept.
+#[derive(Debug, Clone)]
+pub struct Responded {
+    pub run: CrowdRun,
+    /// `None` when the realisation diverged (see [`CrowdRun::diverged`]).
+    pub solved: Option<(Realisation, Solved)>,
+}
+
+/// [`run`], keeping what `record` says (the footfalls always, the [`realisation::Tracks`]
+/// when asked) and the frameworks' [`Solved`] response, for export.
+pub fn respond(
+    scenario: &Scenario,
+    job: &CrowdJob,
+    params: &SfmParams,
+    record: Record,
+) -> Result<Responded, SolveError> {
     let LoadCase::Crowd(crowd) = &scenario.cases[job.case] else {
         unreachable!("the planner makes crowd jobs of crowd cases only")
     };
@@ -99,19 +123,22 @@ pub fn run(
         run: job.run,
     };
     let deck = &scenario.deck;
-    let diverged = |why: String| CrowdRun {
-        case: job.case,
-        density: job.density,
-        run: job.run,
-        n_pedestrians: crate::plan::crowd_size(crowd.densities[job.density], deck.area()),
-        // Left out of every mean; finite, so that a shard's part file keeps it.
-        mean_speed: 0.0,
-        mean_pacing: 0.0,
-        footfalls: 0,
-        factors: Vec::new(),
-        results: Vec::new(),
-        attached: None,
-        diverged: Some(why),
+    let diverged = |why: String| Responded {
+        run: CrowdRun {
+            case: job.case,
+            density: job.density,
+            run: job.run,
+            n_pedestrians: crate::plan::crowd_size(crowd.densities[job.density], deck.area()),
+            // Left out of every mean; finite, so that a shard's part file keeps it.
+            mean_speed: 0.0,
+            mean_pacing: 0.0,
+            footfalls: 0,
+            factors: Vec::new(),
+            results: Vec::new(),
+            attached: None,
+            diverged: Some(why),
+        },
+        solved: None,
     };
     let realisation = match realise_with(
         &Walls::from_deck(deck),
@@ -125,7 +152,7 @@ pub fn run(
         &mut id.rng(crowd.seed),
         Record {
             footfalls: true,
-            cancel,
+            ..record
         },
     ) {
         Ok(r) => r,
@@ -160,7 +187,7 @@ pub fn run(
             Err(error @ SolveError::NonFinite { .. }) => return Ok(diverged(error.to_string())),
             Err(error) => return Err(in_case(error)),
         };
-    Ok(CrowdRun {
+    let run = CrowdRun {
         case: job.case,
         density: job.density,
         run: job.run,
@@ -168,10 +195,14 @@ pub fn run(
         mean_speed: realisation.mean_speed,
         mean_pacing: realisation.mean_pacing,
         footfalls: realisation.footfalls.len(),
-        factors: solved.analysed.factors,
-        results: solved.analysed.results,
+        factors: solved.analysed.factors.clone(),
+        results: solved.analysed.results.clone(),
         attached,
         diverged: None,
+    };
+    Ok(Responded {
+        run,
+        solved: Some((realisation, solved)),
     })
 }
 

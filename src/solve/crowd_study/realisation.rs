@@ -45,6 +45,34 @@ pub struct Realisation {
     pub walks: Vec<Vec<HeelStrike>>,
     /// Per pedestrian, its mass, kg.
     pub masses: Vec<f64>,
+    /// The trajectories and whose footfalls they are; empty unless traced.
+    pub tracks: Tracks,
+}
+
+/// What a traced realisation keeps for export (`fbs run --export --trace`): every
+/// pedestrian's state at the end of every simulation step in the analysed window, and the
+/// pedestrian of each footfall.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Tracks {
+    /// In time order, pedestrians in index order at each instant.
+    pub samples: Vec<TrackSample>,
+    /// The pedestrian of each of [`Realisation::footfalls`], in their order.
+    pub walkers: Vec<usize>,
+}
+
+/// One pedestrian's place and speed at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackSample {
+    /// s from the analysed window's start.
+    pub time: f64,
+    /// Index of the pedestrian, from 0.
+    pub pedestrian: usize,
+    /// Station, m.
+    pub station: f64,
+    /// Lateral offset from G, m, positive towards C.
+    pub offset: f64,
+    /// |v|, m/s.
+    pub speed: f64,
 }
 
 /// How long before the analysed window a pedestrian's heel strikes are kept in
@@ -69,7 +97,7 @@ pub fn realise(
 ) -> Result<Realisation, CrowdError> {
     let record = Record {
         footfalls: with_footfalls,
-        cancel: None,
+        ..Record::default()
     };
     realise_with(walls, population, density, window, params, rng, record)
 }
@@ -79,6 +107,8 @@ pub fn realise(
 pub struct Record<'a> {
     /// Whether to keep the footfalls (the structural solver needs them, calibration not).
     pub footfalls: bool,
+    /// Whether to keep the [`Tracks`] too (with the footfalls).
+    pub tracks: bool,
     /// Checked at every step of the simulation: once set, the realisation stops with
     /// [`CrowdError::Cancelled`] (Ctrl-C within a fraction of a second, not at its end).
     pub cancel: Option<&'a AtomicBool>,
@@ -94,7 +124,7 @@ pub fn realise_with(
     rng: &mut impl Rng,
     record: Record,
 ) -> Result<Realisation, CrowdError> {
-    let with_footfalls = record.footfalls;
+    let with_footfalls = record.footfalls || record.tracks;
     let area = walls.area();
     let n = crowd_size(density, area);
     if n == 0 {
@@ -113,6 +143,7 @@ pub fn realise_with(
     let mut strikes = 0usize;
     let mut footfalls = Vec::new();
     let mut walks = vec![Vec::new(); if with_footfalls { n } else { 0 }];
+    let mut tracks = Tracks::default();
     for k in 0..steps {
         let t0 = k as f64 * dt;
         if record.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -144,8 +175,21 @@ pub fn realise_with(
                     pacing: s.pacing,
                     weight: agents.mass[s.agent] * GRAVITY,
                 });
+                if record.tracks {
+                    tracks.walkers.push(s.agent);
+                }
             }
         });
+        if record.tracks && t0 + dt > window.warmup - 1e-9 {
+            let time = t0 + dt - window.warmup;
+            tracks.samples.extend((0..n).map(|i| TrackSample {
+                time,
+                pedestrian: i,
+                station: agents.x[i],
+                offset: agents.y[i],
+                speed: agents.vx[i].hypot(agents.vy[i]),
+            }));
+        }
         if t0 + dt > window.warmup + 1e-9 {
             speed_sum += agents
                 .vx
@@ -167,6 +211,7 @@ pub fn realise_with(
         footfalls,
         walks,
         masses: agents.mass.clone(),
+        tracks,
     })
 }
 
