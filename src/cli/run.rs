@@ -16,6 +16,7 @@ use crate::catalogue::{self, selection::Layer};
 use crate::config::{self, Config};
 use crate::diag::{self, Warned};
 use crate::export::{self, TraceSpec};
+use crate::model::LoadCase;
 use crate::plan::{Job, Shard};
 use crate::report::{self as reports, Format, Report};
 use crate::shard::{self as shards, Study};
@@ -402,7 +403,19 @@ fn prepare(args: &RunArgs, cli_layer: &Layer) -> Option<Vec<Planned>> {
                     max_runs: args.runs.map(NonZeroU32::get),
                 };
                 match export::jobs(&loaded, &pipeline::as_run(&loaded, options), args.trace) {
-                    Ok(jobs) => Some((dir.clone(), jobs)),
+                    Ok(jobs) => {
+                        if args.trace.is_none() {
+                            for case in &loaded.scenario.cases {
+                                if let LoadCase::Crowd(crowd) = case {
+                                    eprintln!(
+                                        "note: crowd `{}` exports nothing without `--trace density=…,run=…`",
+                                        crowd.name
+                                    );
+                                }
+                            }
+                        }
+                        Some((dir.clone(), jobs))
+                    }
                     Err(e) => {
                         let text = match e.span {
                             Some(span) => diag::render(
