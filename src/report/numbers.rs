@@ -50,12 +50,27 @@ pub fn sig(x: f64, digits: i32) -> String {
 }
 
 /// A crowd statistic as the tables show it: `2.03 ± 0.15 [1.9, 2.2]`, the mean ± sd and the
-/// 95 % confidence interval of the mean (left out for a single run).
+/// 95 % confidence interval of the mean (left out for a single run). Every crowd statistic is
+/// of a quantity that is never negative (a peak, a speed), so a t-interval reaching below 0
+/// (few runs, a wide spread) is shown clipped there, and says so: `[0 (clipped), 15]`.
 pub fn mean_sd(stats: &crate::solve::results::Stats) -> String {
     let shown = format!("{} ± {}", sig(stats.mean, 3), sig(stats.sd, 2));
     match stats.ci {
-        Some(u) => format!("{shown} [{}, {}]", sig(u.mean.low, 2), sig(u.mean.high, 2)),
+        Some(u) => format!(
+            "{shown} [{}, {}]",
+            clipped_low(u.mean.low),
+            sig(u.mean.high, 2)
+        ),
         None => shown,
+    }
+}
+
+/// The lower end of the interval of a non-negative quantity: `0 (clipped)` below 0.
+pub fn clipped_low(low: f64) -> String {
+    if low < 0.0 {
+        "0 (clipped)".into()
+    } else {
+        sig(low, 2)
     }
 }
 
@@ -85,5 +100,7 @@ mod tests {
         assert_eq!(fixed(-0.001, 2, Minus::True), "0.00");
         assert_eq!(signed(2.19, 2, Minus::True), "+2.19");
         assert_eq!(signed(-0.004, 2, Minus::True), "0.00");
+        assert_eq!(clipped_low(-5.7), "0 (clipped)");
+        assert_eq!(clipped_low(0.91), "0.91");
     }
 }

@@ -1,6 +1,7 @@
 //! The paper's Figure 11 for a crowd case: the mean over the Monte Carlo runs of the peak
-//! acceleration against density, ± 1 sd bands, one panel per response point on one scale,
-//! per framework, with the limits drawn; and the mean walking speed against Weidmann's law.
+//! acceleration against density with the 95 % confidence interval of the mean (a band, or an
+//! error bar for a single density), one panel per response point on one scale, per framework,
+//! with the limits drawn; and the mean walking speed against Weidmann's law.
 
 use super::limits::{Panel, Scale};
 use super::style::{BLUE, INK, Look, method_label, method_look};
@@ -17,10 +18,24 @@ const HEIGHT: u32 = 440;
 const GAP: u32 = 20;
 /// Room right of the last panel for the limits' values, px.
 const RIGHT: u32 = 44;
-/// Opacity of the ± 1 sd bands.
+/// Opacity of the interval bands.
 const BAND: f64 = 0.22;
-/// The mean ± sd of `(density, mean, sd)` per density for `method` at `point` of `section`.
-fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Vec<(f64, f64, f64)> {
+
+/// The mean peak acceleration at one density and the 95 % confidence interval of that mean.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Spread {
+    density: f64,
+    mean: f64,
+    /// The interval's ends, the lower one clipped at 0 (a peak is never negative); both the
+    /// mean for a single run, which has no interval.
+    low: f64,
+    high: f64,
+    /// Whether the t-interval reached below 0 and was clipped.
+    clipped: bool,
+}
+
+/// The [`Spread`] per density for `method` at `point` of `section`.
+fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Vec<Spread> {
     crowd
         .densities
         .iter()
@@ -30,7 +45,14 @@ fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Ve
                 .iter()
                 .find(|r| r.method == method && r.section == section)?;
             let s = r.points.get(point)?.peak_accel?;
-            Some((d.density_ped_m2, s.mean, s.sd))
+            let (low, high) = s.ci.map_or((s.mean, s.mean), |u| (u.mean.low, u.mean.high));
+            Some(Spread {
+                density: d.density_ped_m2,
+                mean: s.mean,
+                low: low.max(0.0),
+                high,
+                clipped: low < 0.0,
+            })
         })
         .collect()
 }
@@ -56,8 +78,11 @@ pub fn accelerations(
                     .iter()
                     .flat_map(|&m| series(crowd, m, section, &p.name))
             })
-            .map(|(_, mean, sd)| mean + sd)
+            .map(|s| s.high)
             .fold(0.0, f64::max);
+        let clipped = points.iter().any(|p| {
+            (methods.iter()).any(|&m| series(crowd, m, section, &p.name).iter().any(|s| s.clipped))
+        });
         let scale = Scale::new(points, largest);
         let y = Axis::new(
             "mean peak a [m/s²]",
@@ -70,7 +95,12 @@ pub fn accelerations(
             .iter()
             .map(|&m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
             .collect();
-        keys.push((Swatch::Band(INK, BAND, None), "± 1 sd".into()));
+        let interval = if clipped {
+            "95 % CI of the mean, clipped at 0"
+        } else {
+            "95 % CI of the mean"
+        };
+        keys.push((Swatch::Band(INK, BAND, None), interval.into()));
         keys.extend(scale.keys());
         legend(&strip, &keys, 78)?;
 
@@ -111,28 +141,32 @@ pub fn accelerations(
             for &m in methods {
                 let look = method_look(m);
                 let s = series(crowd, m, section, &p.name);
-                let upper: Vec<(f64, f64)> =
-                    s.iter().map(|&(d, mean, sd)| (d, mean + sd)).collect();
-                let lower: Vec<(f64, f64)> = s
-                    .iter()
-                    .map(|&(d, mean, sd)| (d, (mean - sd).max(0.0)))
-                    .collect();
+                if let [one] = s[..] {
+                    // A band over one density has no width: an error bar instead.
+                    super::error_bar(&mut c, one.density, (one.low, one.high), look.colour)?;
+                    continue;
+                }
+                let upper: Vec<(f64, f64)> = s.iter().map(|s| (s.density, s.high)).collect();
+                let lower: Vec<(f64, f64)> = s.iter().map(|s| (s.density, s.low)).collect();
                 super::band(&mut c, &upper, &lower, look.colour, BAND)?;
             }
             for &m in methods {
                 let look = method_look(m);
                 let means: Vec<(f64, f64)> = series(crowd, m, section, &p.name)
                     .iter()
-                    .map(|&(d, mean, _)| (d, mean))
+                    .map(|s| (s.density, s.mean))
                     .collect();
                 super::line(&mut c, &means, look, 2)?;
                 super::markers(&c, &means, look)?;
             }
-            for l in p.limits.iter().filter(|l| scale.drawn(l)) {
+            let drawn: Vec<_> = p.limits.iter().filter(|l| scale.drawn(l)).collect();
+            for l in &drawn {
                 super::limit_line(&mut c, l.value, "")?;
-                if last {
-                    super::right_margin_label(&area, &c, l.value, &sig(l.value, 3))?;
-                }
+            }
+            if last {
+                let labels: Vec<(f64, String)> =
+                    drawn.iter().map(|l| (l.value, sig(l.value, 3))).collect();
+                super::right_margin_labels(&area, &c, &labels)?;
             }
         }
         Ok(())

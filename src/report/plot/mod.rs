@@ -284,6 +284,17 @@ fn band(
     Ok(())
 }
 
+/// A vertical error bar at `x` from `y.0` to `y.1`, with caps 1 % of the x range wide.
+fn error_bar(chart: &mut Chart, x: f64, y: (f64, f64), colour: RGBColor) -> Drawn {
+    let cap = 0.01 * (chart.x_range().end - chart.x_range().start);
+    let style = colour.stroke_width(2);
+    chart.draw_series(LineSeries::new([(x, y.0), (x, y.1)], style))?;
+    for end in [y.0, y.1] {
+        chart.draw_series(LineSeries::new([(x - cap, end), (x + cap, end)], style))?;
+    }
+    Ok(())
+}
+
 /// A horizontal limit line at `y` across the chart, and `text` above it at its right end.
 fn limit_line(chart: &mut Chart, y: f64, text: &str) -> Drawn {
     let (x0, x1) = (chart.x_range().start, chart.x_range().end);
@@ -298,17 +309,39 @@ fn limit_line(chart: &mut Chart, y: f64, text: &str) -> Drawn {
     boxed(&area, text, local, TICK, (HPos::Right, VPos::Bottom))
 }
 
-/// `text` in the margin right of `chart`'s plotting area on `area`, level with `y`.
-fn right_margin_label(area: &Area, chart: &Chart, y: f64, text: &str) -> Drawn {
-    let at = chart.backend_coord(&(chart.x_range().end, y));
+/// Each `(y, text)` in the margin right of `chart`'s plotting area on `area`, level with its
+/// `y`, moved apart where two would overlap (limits a few hundredths apart).
+fn right_margin_labels(area: &Area, chart: &Chart, labels: &[(f64, String)]) -> Drawn {
     let origin = area.get_base_pixel();
-    label(
-        area,
-        text,
-        (at.0 - origin.0 + 6, at.1 - origin.1),
-        font(TICK),
-        (HPos::Left, VPos::Center),
-    )
+    let end = chart.x_range().end;
+    let at: Vec<(i32, i32)> = labels
+        .iter()
+        .map(|(y, _)| chart.backend_coord(&(end, *y)))
+        .map(|at| (at.0 - origin.0 + 6, at.1 - origin.1))
+        .collect();
+    let rows = spread(&at.iter().map(|a| a.1).collect::<Vec<_>>(), LABEL_GAP);
+    for (((x, _), y), (_, text)) in at.iter().zip(rows).zip(labels) {
+        label(area, text, (*x, y), font(TICK), (HPos::Left, VPos::Center))?;
+    }
+    Ok(())
+}
+
+/// The least distance between the centres of two stacked labels, px: a tick label's height.
+const LABEL_GAP: i32 = TICK as i32 + 2;
+
+/// Pixel rows `ys` moved apart, as little as needed, so that no two are closer than `gap`:
+/// from the top down, each row goes at least `gap` below the one above it.
+fn spread(ys: &[i32], gap: i32) -> Vec<i32> {
+    let mut order: Vec<usize> = (0..ys.len()).collect();
+    order.sort_by_key(|&i| ys[i]);
+    let mut out = ys.to_vec();
+    let mut last: Option<i32> = None;
+    for i in order {
+        let y = last.map_or(ys[i], |l| ys[i].max(l + gap));
+        out[i] = y;
+        last = Some(y);
+    }
+    out
 }
 
 /// What a legend entry shows.
@@ -318,7 +351,7 @@ pub enum Swatch {
     Line(Look),
     /// A line without markers.
     Plain(Look),
-    /// A filled band (± 1 sd, an envelope) with its colour and opacity, and the marker of
+    /// A filled band (a confidence interval, an envelope) with its colour and opacity, and the marker of
     /// its series if it has one.
     Band(RGBColor, f64, Option<Look>),
     /// A limit line.
@@ -422,6 +455,13 @@ fn cell_edges(centres: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_closer_than_their_height_are_moved_apart() {
+        assert_eq!(spread(&[100, 40, 95], 14), vec![109, 40, 95]);
+        assert_eq!(spread(&[10, 50], 14), vec![10, 50]);
+        assert_eq!(spread(&[], 14), Vec::<i32>::new());
+    }
 
     #[test]
     fn inline_svg_has_no_namespace_url_and_is_labelled() {
