@@ -1,8 +1,9 @@
 //! User checks (`check …` items, the specification's "Checks"): each against every value it
 //! matches, the worst one governing.
 
-use super::observations::{Observation, Value};
-use super::outcome::{Governing, Outcome, governing_index, margin_percent};
+use super::observations::Observation;
+pub use super::outcome::Marginal;
+use super::outcome::{Governing, Outcome, governing_index, margin_percent, marginal};
 use crate::model::{Check, Scenario};
 
 /// The result of one user check.
@@ -21,22 +22,6 @@ pub struct CheckResult {
     /// Set when the limit lies inside the 95 % confidence interval of a crowd statistic the
     /// check holds against it: another random sample could turn the outcome.
     pub marginal: Option<Marginal>,
-}
-
-/// A check whose outcome hinges on the Monte Carlo sample.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Marginal {
-    /// The statistic's value and 95 % interval there.
-    pub value: f64,
-    pub low: f64,
-    pub high: f64,
-    /// Runs the interval rests on.
-    pub runs: usize,
-    /// Runs per density that would shrink the interval clear of the limit at the spread seen
-    /// (`None` when the value is the limit itself).
-    pub runs_to_resolve: Option<usize>,
-    /// Where, when it is not the governing place (a passing value next to the limit).
-    pub at: Option<Governing>,
 }
 
 /// Evaluates every user check of the scenario.
@@ -99,38 +84,6 @@ fn evaluate_one(
         margin_percent: Some(margin_percent(value, check.limit, check.op)),
         governing: Some(Governing::of(scenario, matched[worst])),
         reason: None,
-        marginal: marginal(scenario, check, &matched, worst, holds),
+        marginal: marginal(scenario, check.stat, check.limit, &matched, worst, holds),
     }
-}
-
-/// Whether the outcome hinges on the sample: the governing value's interval holds the limit,
-/// or, for a pass, any matched value's does (another sample could push it over).
-fn marginal(
-    scenario: &Scenario,
-    check: &Check,
-    matched: &[&Observation],
-    worst: usize,
-    holds: bool,
-) -> Option<Marginal> {
-    let straddling = |i: usize| match &matched[i].value {
-        Value::Crowd(stats) => stats
-            .interval(check.stat)
-            .filter(|ci| ci.straddles(check.limit))
-            .map(|ci| (stats.get(check.stat), ci, stats.ci.map_or(1, |u| u.runs))),
-        _ => None,
-    };
-    let (i, (value, ci, runs)) = straddling(worst).map(|s| (worst, s)).or_else(|| {
-        if !holds {
-            return None;
-        }
-        (0..matched.len()).find_map(|i| straddling(i).map(|s| (i, s)))
-    })?;
-    Some(Marginal {
-        value,
-        low: ci.low,
-        high: ci.high,
-        runs,
-        runs_to_resolve: ci.runs_to_resolve(value, check.limit, runs),
-        at: (i != worst).then(|| Governing::of(scenario, matched[i])),
-    })
 }

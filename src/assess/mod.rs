@@ -33,8 +33,8 @@ pub struct Verdict {
     /// The checks (by name) and rule codes that decided it: those that failed, or, when none
     /// failed, those that could not be evaluated. Empty for a pass.
     pub reasons: Vec<String>,
-    /// The checks (by name) whose limit lies inside the 95 % interval of a crowd statistic:
-    /// the verdict could turn with another random sample.
+    /// The checks (by name) and rules (by code) whose limit lies inside the 95 % interval of a
+    /// crowd statistic: the verdict could turn with another random sample.
     pub marginal: Vec<String>,
 }
 
@@ -72,11 +72,16 @@ fn verdict(scenario: &Scenario, checks: &[CheckResult], findings: &[Finding]) ->
         }
         reasons
     };
-    let marginal: Vec<String> = checks
+    let mut marginal: Vec<String> = checks
         .iter()
         .filter(|c| c.marginal.is_some())
         .map(|c| scenario.checks[c.check].name.clone())
         .collect();
+    for f in findings.iter().filter(|f| f.marginal.is_some()) {
+        if !marginal.iter().any(|m| m == f.code) {
+            marginal.push(f.code.to_owned());
+        }
+    }
     for outcome in [Outcome::Fail, Outcome::Inconclusive] {
         let reasons = decided_by(outcome);
         if !reasons.is_empty() {
@@ -211,6 +216,48 @@ mod tests {
             freq[0].message
         );
         assert_eq!(a.verdict.reasons, ["EN1990-A2-VERT"]);
+    }
+
+    /// A crowd at 0.68 m/s² with a 95 % interval of the mean `(low, high)` over 5 runs.
+    fn uncertain_crowd(low: f64, high: f64) -> Observation {
+        use crate::solve::results::{Interval, Uncertainty};
+        let mut o = crowd(Method::Coupled, 0, 2, 0.68);
+        let Value::Crowd(stats) = &mut o.value else {
+            unreachable!("a crowd row")
+        };
+        let interval = Interval {
+            se: 0.03,
+            low,
+            high,
+        };
+        stats.ci = Some(Uncertainty {
+            runs: 5,
+            mean: interval,
+            sd: interval,
+            p95: interval,
+            max: interval,
+        });
+        o
+    }
+
+    #[test]
+    fn a_rule_whose_limit_lies_inside_the_interval_is_marginal_as_a_check_is() {
+        let s = scenario(3.38);
+        let rule = select(&["EN1990-A2-VERT"], &[]);
+        let a = assess(&s, &[uncertain_crowd(0.60, 0.76)], &[], &rule);
+        let m = a.findings[0]
+            .marginal
+            .as_ref()
+            .expect("0.7 lies in [0.60, 0.76]");
+        assert_eq!(a.findings[0].outcome, Outcome::Pass);
+        assert_eq!((m.value, m.low, m.high, m.runs), (0.68, 0.60, 0.76, 5));
+        // Half-width 0.08 against a distance of 0.02: 5 × 4² = 80 runs, and one more (82 when
+        // the rounding of 0.76 − 0.68 tips the ceiling).
+        assert!(matches!(m.runs_to_resolve, Some(81 | 82)), "{m:?}");
+        assert_eq!(a.verdict.marginal, ["EN1990-A2-VERT"]);
+        let clear = assess(&s, &[uncertain_crowd(0.65, 0.69)], &[], &rule);
+        assert_eq!(clear.findings[0].marginal, None);
+        assert!(clear.verdict.marginal.is_empty());
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! What assessment concludes: pass, fail, informational or inconclusive, and where it governs.
 
-use super::observations::{Observation, Variant};
-use crate::model::{Method, Op, Scenario};
+use super::observations::{Observation, Value, Variant};
+use crate::model::{Method, Op, Scenario, Stat};
 
 /// The outcome of one check or rule finding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
@@ -136,4 +136,55 @@ mod tests {
         assert!((margin_percent(1.21, 1.0, Op::Lt) + 21.0).abs() < 1e-9);
         assert!((margin_percent(1.2, 1.0, Op::Gt) - 20.0).abs() < 1e-9);
     }
+}
+
+/// A check or rule whose outcome hinges on the Monte Carlo sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marginal {
+    /// The statistic's value and 95 % interval there.
+    pub value: f64,
+    pub low: f64,
+    pub high: f64,
+    /// Runs the interval rests on.
+    pub runs: usize,
+    /// Runs per density that would shrink the interval clear of the limit at the spread seen
+    /// (`None` when the value is the limit itself).
+    pub runs_to_resolve: Option<usize>,
+    /// Where, when it is not the governing place (a passing value next to the limit).
+    pub at: Option<Governing>,
+}
+
+/// Whether an outcome of `stat` against `limit` over `matched` (`worst` governing, `holds`
+/// whether it passed) hinges on the sample: the governing value's interval holds the limit,
+/// or, for a pass, any matched value's does (another sample could push it over). User checks
+/// and design-code rules alike.
+pub fn marginal(
+    scenario: &Scenario,
+    stat: Stat,
+    limit: f64,
+    matched: &[&Observation],
+    worst: usize,
+    holds: bool,
+) -> Option<Marginal> {
+    let straddling = |i: usize| match &matched[i].value {
+        Value::Crowd(stats) => stats
+            .interval(stat)
+            .filter(|ci| ci.straddles(limit))
+            .map(|ci| (stats.get(stat), ci, stats.ci.map_or(1, |u| u.runs))),
+        _ => None,
+    };
+    let (i, (value, ci, runs)) = straddling(worst).map(|s| (worst, s)).or_else(|| {
+        if !holds {
+            return None;
+        }
+        (0..matched.len()).find_map(|i| straddling(i).map(|s| (i, s)))
+    })?;
+    Some(Marginal {
+        value,
+        low: ci.low,
+        high: ci.high,
+        runs,
+        runs_to_resolve: ci.runs_to_resolve(value, limit, runs),
+        at: (i != worst).then(|| Governing::of(scenario, matched[i])),
+    })
 }

@@ -5,6 +5,7 @@
 use super::contents::*;
 use super::ordered::round;
 use crate::assess::Assessment;
+use crate::assess::outcome::Marginal;
 use crate::catalogue::{self, references};
 use crate::model::{CodeModel, Interaction, LoadCase, Method, Metric, Pacing, Scenario};
 use crate::solve::results::{
@@ -503,14 +504,7 @@ fn checks(scenario: &Scenario, assessment: &Assessment) -> Vec<CheckReport> {
                 margin_percent: c.margin_percent.map(round),
                 governing: c.governing.clone(),
                 reason: c.reason.clone(),
-                marginal: c.marginal.as_ref().map(|m| MarginalReport {
-                    value: round(m.value),
-                    ci_low: round(m.low),
-                    ci_high: round(m.high),
-                    runs: m.runs,
-                    runs_to_resolve: m.runs_to_resolve,
-                    at: m.at.clone(),
-                }),
+                marginal: c.marginal.as_ref().map(marginal),
                 scope: CheckScope {
                     point: check.point.clone(),
                     sections: check
@@ -546,6 +540,19 @@ fn findings(assessment: &Assessment) -> Vec<FindingReport> {
             limit: f.limit.map(round),
             metric: f.metric,
             governing: f.governing.clone(),
+            marginal: f.marginal.as_ref().map(marginal),
         })
         .collect()
+}
+
+/// A check's or rule's [`Marginal`] as the reports give it.
+fn marginal(m: &Marginal) -> MarginalReport {
+    MarginalReport {
+        value: round(m.value),
+        ci_low: round(m.low),
+        ci_high: round(m.high),
+        runs: m.runs,
+        runs_to_resolve: m.runs_to_resolve,
+        at: m.at.clone(),
+    }
 }

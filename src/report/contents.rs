@@ -625,7 +625,11 @@ impl MarginalReport {
         });
         format!(
             "marginal: the limit lies inside the 95 % CI {} to {} {unit}{at} over {} runs{resolve}",
-            super::numbers::sig(self.ci_low, 3),
+            if self.ci_low < 0.0 {
+                super::numbers::clipped_low(self.ci_low)
+            } else {
+                super::numbers::sig(self.ci_low, 3)
+            },
             super::numbers::sig(self.ci_high, 3),
             self.runs
         )
@@ -662,6 +666,10 @@ pub struct FindingReport {
     pub metric: Option<Metric>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub governing: Option<Governing>,
+    /// Present when the limit lies inside the 95 % confidence interval of the crowd's mean
+    /// peak the rule holds against it, as for a check.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub marginal: Option<MarginalReport>,
 }
 
 impl FindingReport {

@@ -234,9 +234,15 @@ impl Page {
                     None => (String::new(), String::new()),
                 };
                 let place = f.governing.as_ref().map_or(String::new(), |g| g.describe());
+                let marginal = f.marginal.as_ref().map_or(String::new(), |m| {
+                    format!(
+                        "<br><span class=\"marginal\">⚠ {}</span>",
+                        escape(&m.describe("m/s²"))
+                    )
+                });
                 let _ = writeln!(
                     self.out,
-                    "<tr>{}<td><code>{}</code></td><td>{}</td><td class=\"num\">{value}</td>\
+                    "<tr>{}<td><code>{}</code></td><td>{}{marginal}</td><td class=\"num\">{value}</td>\
                      <td class=\"num\">{limit}</td><td>{}</td></tr>",
                     outcome_cell(f.outcome),
                     f.code,

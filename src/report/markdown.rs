@@ -122,14 +122,16 @@ pub fn render(report: &Report) -> String {
     if !report.findings.is_empty() {
         out.push_str("| | rule | finding |\n|---|---|---|\n");
         for f in &report.findings {
-            let at = f.place_suffix();
+            let mut at = cell(&f.place_suffix());
+            if let Some(m) = &f.marginal {
+                at.push_str(&format!(" ⚠️ {}", cell(&m.describe("m/s²"))));
+            }
             let _ = writeln!(
                 out,
-                "| {} | `{}` | {}{} |",
+                "| {} | `{}` | {}{at} |",
                 emoji(f.outcome),
                 f.code,
                 cell(&f.message),
-                cell(&at)
             );
         }
         out.push('\n');

@@ -503,6 +503,9 @@ fn outcomes(report: &Report, styled: bool) -> String {
                 f.code,
                 f.message
             );
+            if let Some(m) = &f.marginal {
+                let _ = writeln!(out, "    ⚠ {}", m.describe("m/s²"));
+            }
         }
     }
     let verdict = &report.verdict;

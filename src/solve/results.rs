@@ -16,7 +16,7 @@ pub use super::code::{
     Accel, Framework, Governing as CodeGoverning, GoverningPoint, Inputs as CodeInputs, LoadLine,
     Mass, MethodResult as CodeMethodResult, PointAccel, Sheet, Terms, WalkingLine,
 };
-pub use super::crowd_study::stats::Stats;
+pub use super::crowd_study::stats::{Interval, Stats, Uncertainty};
 pub use super::load::footfall::Dlf;
 pub use crate::plan::WalkPath;
 use crate::vocab::{Method, Metric};

@@ -133,6 +133,8 @@ pub fn comfort(
             section: section.to_owned(),
             point: point.to_owned(),
         }),
+        // A closed-form sheet: no random sample to hinge on.
+        marginal: None,
     }
 }
 

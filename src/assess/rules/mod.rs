@@ -10,7 +10,7 @@ pub mod setra;
 mod shared;
 
 use super::observations::Observation;
-use super::outcome::{Governing, Outcome};
+use super::outcome::{Governing, Marginal, Outcome};
 use crate::catalogue::selection::Selection;
 use crate::model::{Metric, Scenario};
 use crate::solve::results::Sheet;
@@ -48,6 +48,9 @@ pub struct Finding {
     /// What `value` and `limit` measure, when there are any.
     pub metric: Option<Metric>,
     pub governing: Option<Governing>,
+    /// Set when the limit lies inside the 95 % confidence interval of a crowd's mean peak
+    /// the rule holds against it, as for user checks.
+    pub marginal: Option<Marginal>,
 }
 
 impl Finding {
@@ -61,6 +64,7 @@ impl Finding {
             limit: None,
             metric: None,
             governing: None,
+            marginal: None,
         }
     }
 }

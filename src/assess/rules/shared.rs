@@ -3,7 +3,7 @@
 
 use super::{Context, Finding};
 use crate::assess::observations::{Observation, Variant};
-use crate::assess::outcome::{Governing, Outcome, governing_index, rule_method};
+use crate::assess::outcome::{Governing, Outcome, governing_index, marginal, rule_method};
 use crate::model::{Metric, Mode, Op, Stat};
 
 /// Relative tolerance when matching an analysed crowd density to a class's design density.
@@ -24,7 +24,8 @@ pub fn peak_accels<'a>(
 
 /// Holds the worst of `observations` against an upper `limit` (value ≤ limit passes).
 /// `describe` words the outcome from the governing value. No observation, or one without a
-/// value, makes the finding inconclusive: a rule never passes on missing data.
+/// value, makes the finding inconclusive: a rule never passes on missing data. A crowd's mean
+/// whose 95 % interval holds the limit makes the finding marginal, as a user check's.
 pub fn upper_limit(
     ctx: &Context,
     code: &'static str,
@@ -63,6 +64,7 @@ pub fn upper_limit(
         limit: Some(limit),
         metric: Some(Metric::PeakAccel),
         governing: Some(Governing::of(ctx.scenario, observations[worst])),
+        marginal: marginal(ctx.scenario, Stat::Mean, limit, observations, worst, holds),
     }
 }
 
