@@ -70,6 +70,10 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("shard", &["vocab", "catalogue", "model", "plan", "solve"]),
     (
+        "export",
+        &["source", "diag", "syntax", "model", "load", "plan", "solve"],
+    ),
+    (
         "cli",
         &[
             "source",
@@ -89,6 +93,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "pipeline",
             "budget",
             "shard",
+            "export",
         ],
     ),
 ];

@@ -19,6 +19,7 @@ pub mod metrics;
 pub mod modal;
 pub mod results;
 pub mod sdof;
+pub mod trace;
 pub mod walk;
 
 #[cfg(test)]
@@ -55,6 +56,12 @@ pub enum SolveError {
     /// A crowd realisation failed (a diverging simulation names its job).
     #[error(transparent)]
     Crowd(#[from] crowd_study::JobError),
+    /// A crowd realisation asked for by [`trace::trace`] diverged, so it has no trace.
+    #[error("crowd realisation ({job}) diverged: {why}")]
+    Diverged {
+        job: crowd_study::JobId,
+        why: String,
+    },
     /// The run was cancelled (Ctrl-C) before every job was done.
     #[error("cancelled")]
     Cancelled,
@@ -413,6 +420,19 @@ fn run_walker_recording(
     cancel: Option<&AtomicBool>,
     keep: impl FnOnce(f64) -> Keep,
 ) -> Result<(WalkerResult, Option<results::Histories>), SolveError> {
+    let (result, _, solved) = walker_response(scenario, job, cancel)?;
+    let histories =
+        (keep(peak_of_analysed(&solved.analysed)) == Keep::Yes).then(|| solved.histories());
+    Ok((result, histories))
+}
+
+/// A walker's result (without histories), with its footfalls and the frameworks' [`Solved`]
+/// response that [`trace`] exports.
+fn walker_response(
+    scenario: &Scenario,
+    job: &WalkerJob,
+    cancel: Option<&AtomicBool>,
+) -> Result<(WalkerResult, walk::Walk, frameworks::Solved), SolveError> {
     let LoadCase::Pedestrian(walker) = &scenario.cases[job.case] else {
         unreachable!("the planner makes walker jobs of pedestrian cases only")
     };
@@ -445,8 +465,6 @@ fn run_walker_recording(
                 },
             }
         })?;
-    let histories =
-        (keep(peak_of_analysed(&solved.analysed)) == Keep::Yes).then(|| solved.histories());
     let result = WalkerResult {
         case: job.case,
         name: walker.name.clone(),
@@ -461,8 +479,8 @@ fn run_walker_recording(
         duration: walk.duration,
         histories: None,
         profiles: solved.profiles(deck, &scenario.modes, &scenario.analysis),
-        analysed: solved.analysed,
+        analysed: solved.analysed.clone(),
         attached: attached.map(Box::new),
     };
-    Ok((result, histories))
+    Ok((result, walk, solved))
 }

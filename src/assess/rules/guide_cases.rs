@@ -134,6 +134,8 @@ pub fn comfort(
             point: point.to_owned(),
             variant: None,
         }),
+        // A closed-form sheet: no random sample to hinge on.
+        marginal: None,
     }
 }
 

@@ -132,8 +132,9 @@ pub fn responses(v: &VariationReport, axis: usize, series: &[&VariedResponse]) -
         }
         for &l in &drawn {
             super::limit_line(&mut c, l, "")?;
-            super::right_margin_label(&body, &c, l, &sig(l, 3))?;
         }
+        let labels: Vec<(f64, String)> = drawn.iter().map(|&l| (l, sig(l, 3))).collect();
+        super::right_margin_labels(&body, &c, &labels)?;
         Ok(())
     })
 }

@@ -45,6 +45,34 @@ pub struct Realisation {
     pub walks: Vec<Vec<HeelStrike>>,
     /// Per pedestrian, its mass, kg.
     pub masses: Vec<f64>,
+    /// The trajectories and whose footfalls they are; empty unless traced.
+    pub tracks: Tracks,
+}
+
+/// What a traced realisation keeps for export (`fbs run --export --trace`): every
+/// pedestrian's state at the end of every simulation step in the analysed window, and the
+/// pedestrian of each footfall.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Tracks {
+    /// In time order, pedestrians in index order at each instant.
+    pub samples: Vec<TrackSample>,
+    /// The pedestrian of each of [`Realisation::footfalls`], in their order.
+    pub walkers: Vec<usize>,
+}
+
+/// One pedestrian's place and speed at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackSample {
+    /// s from the analysed window's start.
+    pub time: f64,
+    /// Index of the pedestrian, from 0.
+    pub pedestrian: usize,
+    /// Station, m.
+    pub station: f64,
+    /// Lateral offset from G, m, positive towards C.
+    pub offset: f64,
+    /// |v|, m/s.
+    pub speed: f64,
 }
 
 /// How long before the analysed window a pedestrian's heel strikes are kept in
@@ -57,6 +85,8 @@ const WALKS_BEFORE: f64 = 1.0;
 pub struct Record<'a> {
     /// Whether to keep the footfalls (the structural solver needs them, calibration not).
     pub footfalls: bool,
+    /// Whether to keep the [`Tracks`] too (with the footfalls).
+    pub tracks: bool,
     /// Checked at every step of the simulation: once set, the realisation stops with
     /// [`CrowdError::Cancelled`] (Ctrl-C within a fraction of a second, not at its end).
     pub cancel: Option<&'a AtomicBool>,
@@ -66,11 +96,13 @@ impl Record<'static> {
     /// The footfalls and the averages, never cancelled: what the structural solver needs.
     pub const FOOTFALLS: Record<'static> = Record {
         footfalls: true,
+        tracks: false,
         cancel: None,
     };
     /// Only the averages (size, speed, pacing), never cancelled: what calibration needs.
     pub const AVERAGES: Record<'static> = Record {
         footfalls: false,
+        tracks: false,
         cancel: None,
     };
 }
@@ -91,7 +123,7 @@ pub fn realise(
     rng: &mut impl Rng,
     record: Record,
 ) -> Result<Realisation, CrowdError> {
-    let with_footfalls = record.footfalls;
+    let with_footfalls = record.footfalls || record.tracks;
     let area = walls.area();
     let n = crowd_size(density, area);
     if n == 0 {
@@ -110,6 +142,7 @@ pub fn realise(
     let mut strikes = 0usize;
     let mut footfalls = Vec::new();
     let mut walks = vec![Vec::new(); if with_footfalls { n } else { 0 }];
+    let mut tracks = Tracks::default();
     for k in 0..steps {
         let t0 = k as f64 * dt;
         if record.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -141,8 +174,21 @@ pub fn realise(
                     pacing: s.pacing,
                     weight: agents.mass[s.agent] * GRAVITY,
                 });
+                if record.tracks {
+                    tracks.walkers.push(s.agent);
+                }
             }
         });
+        if record.tracks && t0 + dt > window.warmup - 1e-9 {
+            let time = t0 + dt - window.warmup;
+            tracks.samples.extend((0..n).map(|i| TrackSample {
+                time,
+                pedestrian: i,
+                station: agents.x[i],
+                offset: agents.y[i],
+                speed: agents.vx[i].hypot(agents.vy[i]),
+            }));
+        }
         if t0 + dt > window.warmup + 1e-9 {
             speed_sum += agents
                 .vx
@@ -164,6 +210,7 @@ pub fn realise(
         footfalls,
         walks,
         masses: agents.mass.clone(),
+        tracks,
     })
 }
 
