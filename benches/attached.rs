@@ -20,7 +20,7 @@ use fbs::solve::attached::human::WalkingHuman;
 use fbs::solve::attached::{self, Attachments, Moving, Track, TrackPoint};
 use fbs::solve::crowd::{Population, SfmParams, Walls};
 use fbs::solve::crowd_study::{JobId, Window, realise};
-use fbs::solve::frameworks::{self, Start};
+use fbs::solve::frameworks::{self, Input, Start};
 use fbs::solve::grid::TimeGrid;
 use fbs::solve::load::Footfall;
 use fbs::source::Sources;
@@ -113,35 +113,18 @@ fn crowd_structure(c: &mut Criterion) {
     let centreline = |z: usize| 0.5 * (deck.sections[z].a + deck.sections[z].c);
     let mut group = c.benchmark_group("crowd structure");
     group.sample_size(10);
+    let input = Input {
+        start: Start::Equilibrium,
+        deck,
+        modes: &scenario.modes,
+        analysis: &scenario.analysis,
+        footfalls: &footfalls,
+    };
     group.bench_function("1.0 ped/m², footfalls only", |b| {
-        b.iter(|| {
-            let analysis = &scenario.analysis;
-            frameworks::analyse_from(
-                Start::Equilibrium,
-                deck,
-                &scenario.modes,
-                analysis,
-                &footfalls,
-                grid(),
-                centreline,
-            )
-            .expect("solves")
-        })
+        b.iter(|| frameworks::analyse_from(input, grid(), centreline).expect("solves"))
     });
     group.bench_function(format!("1.0 ped/m², with interaction ({n} bodies)"), |b| {
-        b.iter(|| {
-            attached::analyse(
-                Start::Equilibrium,
-                deck,
-                &scenario.modes,
-                &scenario.analysis,
-                &footfalls,
-                grid(),
-                centreline,
-                &attachments,
-            )
-            .expect("solves")
-        })
+        b.iter(|| attached::analyse(input, grid(), centreline, &attachments).expect("solves"))
     });
     group.finish();
 }

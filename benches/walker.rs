@@ -12,7 +12,7 @@ use fbs::plan::Job;
 use fbs::solve::attached::human::WalkingHuman;
 use fbs::solve::attached::tuning::den_hartog_damper;
 use fbs::solve::attached::{self, Attachments, Framework, Moving, Place};
-use fbs::solve::frameworks::{self, Start};
+use fbs::solve::frameworks::{self, Input, Start};
 use fbs::solve::walk;
 use fbs::source::Sources;
 
@@ -100,17 +100,14 @@ fn crossing(
     let step = frameworks::max_step(&scenario.analysis, &scenario.modes);
     let grid = attachments.walker_grid(&walk.footfalls, walk.duration, step);
     let arm = |z: usize| job.path.lateral(deck, deck.sections[z].station);
-    attached::analyse(
-        Start::Rest,
+    let input = Input {
+        start: Start::Rest,
         deck,
-        &scenario.modes,
-        &scenario.analysis,
-        &walk.footfalls,
-        grid,
-        arm,
-        attachments,
-    )
-    .expect("solves")
+        modes: &scenario.modes,
+        analysis: &scenario.analysis,
+        footfalls: &walk.footfalls,
+    };
+    attached::analyse(input, grid, arm, attachments).expect("solves")
 }
 
 fn with_oscillators(c: &mut Criterion) {

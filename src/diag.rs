@@ -126,6 +126,8 @@ pub enum Code {
     ShapeScales,
     /// W109: a crowd denser than the crowd model's calibration (1.5 ped/m²).
     Uncalibrated,
+    /// W110: a walking body's frequency, damping or mass outside its model's range of validity.
+    BodyModel,
     /// E180: a scenario whose estimated work or memory exceeds the budget.
     OverBudget,
     /// N100: no `method`: every method runs.
@@ -141,7 +143,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 59] = [
+    pub const ALL: [Code; 60] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -195,6 +197,7 @@ impl Code {
         Code::NoTorsion,
         Code::ShapeScales,
         Code::Uncalibrated,
+        Code::BodyModel,
         Code::OverBudget,
         Code::DefaultMethods,
         Code::DefaultResponse,
@@ -259,6 +262,7 @@ impl Code {
             Code::NoTorsion => "W107",
             Code::ShapeScales => "W108",
             Code::Uncalibrated => "W109",
+            Code::BodyModel => "W110",
             Code::OverBudget => "E180",
             Code::DefaultMethods => "N100",
             Code::DefaultResponse => "N101",

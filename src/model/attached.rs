@@ -11,13 +11,59 @@
 use crate::diag::{Code, Problem, did_you_mean};
 use crate::model::loads::section;
 use crate::model::units::{Dim, Slot};
-use crate::model::{Ctx, Deck, Mode, Once, duplicate};
+use crate::model::{Bounds, Ctx, Deck, Mode, Once, duplicate};
 use crate::source::{SourceId, Span};
 use crate::syntax::ast::{self, DamperStmt, InteractionStmt, Name};
 
 /// The largest mass ratio `tuning den-hartog` accepts: Den Hartog's rule is derived for small
 /// dampers, and at 25 % the damper would weigh a quarter of the moving structure.
 pub const MAX_MASS_RATIO: f64 = 0.25;
+
+/// A damper's mass (E141): positive; a damper weighs a few percent of a mode's moving mass.
+const DAMPER_MASS: Bounds = Bounds {
+    min: 0.0,
+    max: 1e6,
+    min_included: false,
+    shown: "0 … 1000 t",
+    why: "a tuned mass damper weighs a few percent of the mode's moving mass, e.g. `mass 300 kg`",
+};
+
+/// A damper's natural frequency (E141): the modes' range.
+const DAMPER_FREQUENCY: Bounds = Bounds {
+    min: 0.05,
+    max: 100.0,
+    min_included: true,
+    shown: "0.05 … 100 Hz",
+    why: "a damper is tuned near the mode it damps, e.g. `frequency 3.30 Hz`",
+};
+
+/// A damper's damping ratio (E141).
+const DAMPER_DAMPING: Bounds = Bounds {
+    min: 0.0,
+    max: 1.0,
+    min_included: false,
+    shown: "0 … 100 %",
+    why: "tuned mass dampers have a few percent to 20 %, e.g. `damping 8 %`",
+};
+
+/// A walking body's natural frequency (E141), wide around the identified ranges (W110 warns
+/// outside those).
+const BODY_FREQUENCY: Bounds = Bounds {
+    min: 0.05,
+    max: 100.0,
+    min_included: true,
+    shown: "0.05 … 100 Hz",
+    why: "the body's natural frequency, e.g. `frequency 2.9 Hz`",
+};
+
+/// A walking body's damping ratio (E141).
+const BODY_DAMPING: Bounds = Bounds {
+    min: 0.0,
+    max: 1.0,
+    min_included: false,
+    shown: "0 … 100 %",
+    why: "a walking body is heavily damped, e.g. `damping 28 %`",
+};
 
 /// A tuned mass damper: a mass on a spring and a dashpot fixed to the deck.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,6 +142,16 @@ impl WalkingModel {
     pub fn damping_range(self) -> (f64, f64) {
         match self {
             WalkingModel::Shahabpoor2016 => (0.275, 0.30),
+        }
+    }
+
+    /// The body masses the model holds for, kg: it was identified for a body of constant
+    /// 70 kg, and fbs gives each walker its own mass with the same frequency and damping
+    /// (stiffness and dashpot in proportion to the mass), which holds for adults of usual
+    /// build, 40 … 120 kg, not for a child or for a group lumped into one walker.
+    pub fn mass_range(self) -> (f64, f64) {
+        match self {
+            WalkingModel::Shahabpoor2016 => (40.0, 120.0),
         }
     }
 
@@ -235,7 +291,7 @@ fn damper(
         _ => "damping 8 %",
     };
     let tuning_hint = "or `tuning den-hartog for V2 mass ratio 2 %` for all three";
-    let mut value = |once: &Once<ast::Quantity>, key: &'static str, dim: Dim| {
+    let mut value = |once: &Once<ast::Quantity>, key: &'static str, dim: Dim, bounds: &Bounds| {
         let q = once.get();
         if q.is_none() {
             cx.error(
@@ -248,30 +304,11 @@ fn damper(
                 block,
             );
         }
-        q.and_then(|q| {
-            let slot = Slot::new(key, dim);
-            if dim == Dim::Percent {
-                cx.si_where(
-                    q,
-                    slot,
-                    |d| d > 0.0 && d < 1.0,
-                    || {
-                        Problem::new(
-                            Code::OutOfRange,
-                            "a damper's damping ratio must lie between 0 and 100 %",
-                            "outside 0 … 100 %",
-                            "tuned mass dampers have a few percent to 20 %, e.g. `damping 8 %`",
-                        )
-                    },
-                )
-            } else {
-                cx.si_where(q, slot, |v| v > 0.0, || not_positive(key, example(key)))
-            }
-        })
+        q.and_then(|q| cx.si_within(q, Slot::new(key, dim), bounds))
     };
-    let mass = value(&mass, "mass", Dim::Mass);
-    let frequency = value(&frequency, "frequency", Dim::Frequency);
-    let damping = value(&damping, "damping", Dim::Percent);
+    let mass = value(&mass, "mass", Dim::Mass, &DAMPER_MASS);
+    let frequency = value(&frequency, "frequency", Dim::Frequency, &DAMPER_FREQUENCY);
+    let damping = value(&damping, "damping", Dim::Percent, &DAMPER_DAMPING);
     Some(Damper {
         name: name.text.clone(),
         section: z,
@@ -420,52 +457,15 @@ pub fn interaction(cx: &mut Ctx, block: &ast::Interaction, at: Span) -> Option<I
     let (f, d) = (model.frequency_range(), model.damping_range());
     let frequency = match frequency.get() {
         None => Some(0.5 * (f.0 + f.1)),
-        Some(q) => cx.si_where(
-            q,
-            Slot::new("frequency", Dim::Frequency),
-            |v| v > 0.0,
-            || {
-                not_positive(
-                    "frequency",
-                    "the body's natural frequency, e.g. `frequency 2.9 Hz`",
-                )
-            },
-        ),
+        Some(q) => cx.si_within(q, Slot::new("frequency", Dim::Frequency), &BODY_FREQUENCY),
     };
     let damping = match damping.get() {
         None => Some(0.5 * (d.0 + d.1)),
-        Some(q) => cx.si_where(
-            q,
-            Slot::new("damping", Dim::Percent),
-            |v| v > 0.0 && v < 1.0,
-            || {
-                Problem::new(
-                    Code::OutOfRange,
-                    "a body's damping ratio must lie between 0 and 100 %",
-                    "outside 0 … 100 %",
-                    format!(
-                        "{} identifies {} … {} %",
-                        model.keyword(),
-                        d.0 * 100.0,
-                        d.1 * 100.0
-                    ),
-                )
-            },
-        ),
+        Some(q) => cx.si_within(q, Slot::new("damping", Dim::Percent), &BODY_DAMPING),
     };
     Some(Interaction {
         model,
         frequency: frequency?,
         damping: damping?,
     })
-}
-
-/// A value that must be positive and is not.
-fn not_positive(what: &str, hint: &str) -> Problem {
-    Problem::new(
-        Code::OutOfRange,
-        format!("{what} must be positive"),
-        "zero or negative",
-        format!("give {hint}"),
-    )
 }

@@ -1,6 +1,6 @@
 //! Plausibility: values that pass every rule of the language but that no footbridge has, the
 //! typical unit slips (stations in mm, kg under a `t/m` header, 6 % for 0.6 %, ω for f, km/h
-//! for m/s, φ_w in mm beside φ_θ in rad/m). Each is a located warning (W100–W109): the run
+//! for m/s, φ_w in mm beside φ_θ in rad/m). Each is a located warning (W100–W110): the run
 //! still runs, and says so in every report.
 //!
 //! This module reads the checked scenario and, for the place of each value, the syntax tree it
@@ -11,9 +11,14 @@
 use crate::diag::{Code, Problem};
 use crate::model::deck::tributary_lengths;
 use crate::model::table;
-use crate::model::{Crowd, Ctx, Deck, LoadCase, Mode, Pacing, Scenario};
+use crate::model::units::{Dim, Slot};
+use crate::model::{
+    Crowd, Ctx, Deck, GRAVITY, Interaction, LoadCase, Mode, Pacing, Scenario, WalkingModel,
+};
 use crate::source::SourceId;
-use crate::syntax::ast::{self, CrowdStmt, DeckStmt, ItemKind, ModeStmt, PedestrianStmt};
+use crate::syntax::ast::{
+    self, AnalysisStmt, CrowdStmt, DeckStmt, InteractionStmt, ItemKind, ModeStmt, PedestrianStmt,
+};
 
 /// Deck lengths of footbridges, m: a short culvert crossing to the longest suspension spans.
 pub const DECK_LENGTH: (f64, f64) = (5.0, 2000.0);
@@ -53,11 +58,20 @@ pub fn check(cx: &mut Ctx, file: &ast::File, scenario: &Scenario) {
             ItemKind::Pedestrian { body, .. } => {
                 if let Some(LoadCase::Pedestrian(p)) = cases.next() {
                     walker(cx, body, p.speed, p.pacing);
+                    walker_body(cx, body, p.weight / GRAVITY, p.interaction.as_ref());
                 }
             }
             ItemKind::Crowd { name, body } => {
                 if let Some(LoadCase::Crowd(c)) = cases.next() {
                     crowd(cx, name, body, c);
+                    crowd_bodies(cx, body, c);
+                }
+            }
+            ItemKind::Analysis(body) => {
+                for stmt in &body.stmts {
+                    if let AnalysisStmt::Interaction(i) = &stmt.kind {
+                        interaction_overrides(cx, i);
+                    }
                 }
             }
             // Keeps the cases in step with the items; the guides' own classes bound them.
@@ -387,6 +401,138 @@ fn crowd(cx: &mut Ctx, name: &ast::Name, body: &ast::Block<CrowdStmt>, crowd: &C
                     span,
                 );
             }
+            _ => {}
+        }
+    }
+}
+
+/// W110 for a body frequency or damping written in `block` outside its model's identified
+/// ranges (the values left out are the model's own, inside them).
+fn interaction_overrides(cx: &mut Ctx, block: &ast::Interaction) {
+    let model = block.stmts.iter().find_map(|s| match &s.kind {
+        InteractionStmt::Model(m) => WalkingModel::ALL
+            .into_iter()
+            .find(|w| w.keyword() == m.text),
+        _ => None,
+    });
+    let Some(model) = model else { return };
+    for stmt in &block.stmts {
+        let (q, what, dim, range, scale, unit) = match &stmt.kind {
+            InteractionStmt::Frequency(q) => (
+                q,
+                "frequency",
+                Dim::Frequency,
+                model.frequency_range(),
+                1.0,
+                "Hz",
+            ),
+            InteractionStmt::Damping(q) => (
+                q,
+                "damping",
+                Dim::Percent,
+                model.damping_range(),
+                100.0,
+                "%",
+            ),
+            InteractionStmt::Model(_) => continue,
+        };
+        let Some(value) = cx.si(q, Slot::new(what, dim)) else {
+            continue;
+        };
+        if !outside(range, value) {
+            continue;
+        }
+        let (lo, hi, middle) = (
+            shown(range.0 * scale),
+            shown(range.1 * scale),
+            shown(0.5 * (range.0 + range.1) * scale),
+        );
+        cx.warn(
+            Problem::new(
+                Code::BodyModel,
+                format!(
+                    "a body {what} of {} {unit} is outside what `{}` was identified for",
+                    shown(value * scale),
+                    model.keyword()
+                ),
+                format!("outside {lo} … {hi} {unit}"),
+                format!(
+                    "{} identified {lo} … {hi} {unit} for walking people, and the interaction's \
+                     results extrapolate the model beyond it: leave `{what}` out for the model's \
+                     {middle} {unit}, or cite the source of this value in the project",
+                    model.source()
+                ),
+            ),
+            q.span,
+        );
+    }
+}
+
+/// W110 for a body mass outside the range `interaction`'s model holds for.
+fn body_mass(cx: &mut Ctx, interaction: &Interaction, mass: f64, q: &ast::Quantity, whose: &str) {
+    let range = interaction.model.mass_range();
+    if !outside(range, mass) {
+        return;
+    }
+    cx.warn(
+        Problem::new(
+            Code::BodyModel,
+            format!(
+                "{whose} of {} kg is outside what `{}` holds for",
+                shown(mass),
+                interaction.model.keyword()
+            ),
+            format!("outside {} … {} kg", range.0, range.1),
+            format!(
+                "the walking body of {} was identified at 70 kg, and fbs gives each walker its \
+                 own mass with the same frequency and damping, which holds for adults of {} … \
+                 {} kg: check the mass and its unit, or model a group as several walkers",
+                interaction.model.source(),
+                range.0,
+                range.1
+            ),
+        ),
+        q.span,
+    );
+}
+
+/// W110 for a pedestrian with `interaction` (its own or the analysis's): its own overrides
+/// and its mass (`mass` kg, from `mass` or `weight`).
+fn walker_body(
+    cx: &mut Ctx,
+    body: &ast::Block<PedestrianStmt>,
+    mass: f64,
+    interaction: Option<&Interaction>,
+) {
+    let Some(interaction) = interaction else {
+        return;
+    };
+    for stmt in &body.stmts {
+        match &stmt.kind {
+            PedestrianStmt::Interaction(i) => interaction_overrides(cx, i),
+            PedestrianStmt::Mass(q) | PedestrianStmt::Weight(q) => {
+                body_mass(cx, interaction, mass, q, "a walker's mass")
+            }
+            _ => {}
+        }
+    }
+}
+
+/// W110 for a crowd with `interaction`: its own overrides and its mean body mass.
+fn crowd_bodies(cx: &mut Ctx, body: &ast::Block<CrowdStmt>, crowd: &Crowd) {
+    let Some(interaction) = &crowd.interaction else {
+        return;
+    };
+    for stmt in &body.stmts {
+        match &stmt.kind {
+            CrowdStmt::Interaction(i) => interaction_overrides(cx, i),
+            CrowdStmt::Mass(d) => body_mass(
+                cx,
+                interaction,
+                crowd.mass.mean,
+                &d.mean,
+                "the crowd's mean body mass",
+            ),
             _ => {}
         }
     }

@@ -81,6 +81,19 @@ pub fn notes(report: &Report) -> Vec<String> {
             "the factor method does not apply with oscillators on the deck: {why}"
         ));
     }
+    let codes: Vec<&str> = (report.cases.iter())
+        .filter_map(|c| match c {
+            CaseReport::Code(c) => Some(c.case.as_str()),
+            _ => None,
+        })
+        .collect();
+    if !report.dampers.is_empty() && !codes.is_empty() {
+        out.push(format!(
+            "the design-code cases ({}) ignore the dampers: each guide's sheet is its own \
+             steady-state formula on the bare structure's modes",
+            codes.join(", ")
+        ));
+    }
     out
 }
 

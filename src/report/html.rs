@@ -694,6 +694,7 @@ impl Page {
                     plot::WIDTH,
                     &caption,
                 );
+                self.crowd_with_and_without(report, crowd, &section, &panels, &methods);
             }
             let caption = format!(
                 "Crowd {}: the mean walking speed of the simulated pedestrians at each density against \
@@ -708,6 +709,47 @@ impl Page {
             );
         }
         self.push("</section>\n");
+    }
+
+    /// Figure 11 with the crowd's oscillators (interaction, the dampers) and without, in the
+    /// coupled framework when it ran, if the crowd ran with any.
+    fn crowd_with_and_without(
+        &mut self,
+        report: &Report,
+        crowd: &CrowdReport,
+        section: &str,
+        panels: &[plot::Panel],
+        methods: &[Method],
+    ) {
+        if crowd.densities.iter().all(|d| d.attached.is_none()) {
+            return;
+        }
+        let Some(&method) = (methods.iter())
+            .find(|&&m| m == Method::Coupled)
+            .or(methods.first())
+        else {
+            return;
+        };
+        let with = match (crowd.interaction.is_some(), !report.dampers.is_empty()) {
+            (true, true) => "with interaction and dampers",
+            (true, false) => "with interaction",
+            _ => "with dampers",
+        };
+        let caption = format!(
+            "Crowd {} at {} ({} framework): Figure 11 {with} and on the bare structure (the same \
+             realisations, people as moving forces only), the mean over {} runs of the peak \
+             vertical acceleration against density, ± 1 standard deviation shaded.{}",
+            escape(&crowd.case),
+            escape(section),
+            method,
+            crowd.runs,
+            limit_sentence(panels.iter().map(|p| &p.limits))
+        );
+        self.figure(
+            plot::crowd::with_and_without(crowd, section, panels, method, with),
+            plot::WIDTH,
+            &caption,
+        );
     }
 
     /// The crowd's conditions per density, then one narrow table per response point with

@@ -211,6 +211,18 @@ impl Start {
     }
 }
 
+/// What one excitation of the structure asks: the deck and its modes, the analysis wanted,
+/// the footfalls, and how the structure starts. [`analyse_from`] solves it on the modal
+/// oscillators, [`crate::solve::attached::analyse`] with oscillators attached to the deck.
+#[derive(Debug, Clone, Copy)]
+pub struct Input<'a> {
+    pub start: Start,
+    pub deck: &'a Deck,
+    pub modes: &'a [Mode],
+    pub analysis: &'a Analysis,
+    pub footfalls: &'a [Footfall],
+}
+
 /// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep),
 /// from rest. `arm(section)` is the moment arm d of Eq. (18) at a response section (a
 /// walker's path position there; for crowds the centreline's offset from G).
@@ -222,19 +234,29 @@ pub fn analyse(
     grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
 ) -> Result<Solved, SolveError> {
-    analyse_from(Start::Rest, deck, modes, analysis, footfalls, grid, arm)
+    let input = Input {
+        start: Start::Rest,
+        deck,
+        modes,
+        analysis,
+        footfalls,
+    };
+    analyse_from(input, grid, arm)
 }
 
-/// [`analyse`] with the structure starting as `start` says.
+/// [`analyse`] of `input`, the structure starting as `input.start` says.
 pub fn analyse_from(
-    start: Start,
-    deck: &Deck,
-    modes: &[Mode],
-    analysis: &Analysis,
-    footfalls: &[Footfall],
+    input: Input,
     grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
 ) -> Result<Solved, SolveError> {
+    let Input {
+        start,
+        deck,
+        modes,
+        analysis,
+        footfalls,
+    } = input;
     let runs = |m: Method| analysis.methods.contains(&m);
     let which = Frameworks {
         bending: runs(Method::Bending) || runs(Method::Factors),

@@ -1,13 +1,15 @@
 //! The paper's Figure 11 for a crowd case: the mean over the Monte Carlo runs of the peak
 //! acceleration against density, ± 1 sd bands, one panel per response point on one scale,
-//! per framework, with the limits drawn; and the mean walking speed against Weidmann's law.
+//! per framework, with the limits drawn; the same in one framework with the crowd's
+//! oscillators (interaction, dampers) and on the bare structure; and the mean walking speed
+//! against Weidmann's law.
 
 use super::limits::{Panel, Scale};
-use super::style::{BLUE, INK, Look, method_label, method_look};
+use super::style::{BLUE, GREY, INK, Look, method_label, method_look};
 use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
-use crate::report::CrowdReport;
 use crate::report::numbers::sig;
-use crate::solve::results::SpeedAtDensity;
+use crate::report::{CrowdReport, DensityReport, MethodReport};
+use crate::solve::results::{SpeedAtDensity, Stats};
 use crate::vocab::Method;
 
 const LEGEND: u32 = 34;
@@ -19,20 +21,45 @@ const GAP: u32 = 20;
 const RIGHT: u32 = 44;
 /// Opacity of the ± 1 sd bands.
 const BAND: f64 = 0.22;
-/// The mean ± sd of `(density, mean, sd)` per density for `method` at `point` of `section`.
-fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Vec<(f64, f64, f64)> {
+/// One series of Figure 11: `(density, mean, sd)` of the peak acceleration at each density.
+struct Curve {
+    look: Look,
+    points: Vec<(f64, f64, f64)>,
+}
+
+/// The results of one crowd density a curve is drawn from.
+type Results = fn(&DensityReport) -> Option<&[MethodReport<Stats>]>;
+
+/// The mean and sd per density of `method`'s peak acceleration at `point` of `section`, in
+/// the results `of` picks.
+fn series(
+    crowd: &CrowdReport,
+    of: Results,
+    method: Method,
+    section: &str,
+    point: &str,
+) -> Vec<(f64, f64, f64)> {
     crowd
         .densities
         .iter()
         .filter_map(|d| {
-            let r = d
-                .results
+            let r = of(d)?
                 .iter()
                 .find(|r| r.method == method && r.section == section)?;
             let s = r.points.get(point)?.peak_accel?;
             Some((d.density_ped_m2, s.mean, s.sd))
         })
         .collect()
+}
+
+/// The results as run (with any dampers and interaction).
+fn as_run(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
+    Some(&d.results)
+}
+
+/// The same crowds on the bare structure.
+fn bare(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
+    d.attached.as_ref().map(|a| &a.without[..])
 }
 
 /// Figure 11 for `crowd` at `section`: `methods` compared at each of `points`.
@@ -46,16 +73,70 @@ pub fn accelerations(
         "crowd peak acceleration against density {} {section}",
         crowd.case
     );
-    super::svg((WIDTH, HEIGHT), &name, |root| {
+    let keys = methods
+        .iter()
+        .map(|&m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
+        .collect();
+    let curves = |p: &Panel| {
+        (methods.iter())
+            .map(|&m| Curve {
+                look: method_look(m),
+                points: series(crowd, as_run, m, section, &p.name),
+            })
+            .collect()
+    };
+    figure(crowd, &name, points, keys, curves)
+}
+
+/// Figure 11 for `crowd` at `section` in `method`'s framework, as run (`with`, the legend's
+/// name for it: with interaction, dampers or both) and on the bare structure, at each of
+/// `points`.
+pub fn with_and_without(
+    crowd: &CrowdReport,
+    section: &str,
+    points: &[Panel],
+    method: Method,
+    with: &str,
+) -> Drawn<String> {
+    let name = format!(
+        "crowd peak acceleration against density {with} and without {} {section}",
+        crowd.case
+    );
+    let (as_run_look, bare_look) = (method_look(method), Look::dashed(GREY));
+    let keys = vec![
+        (Swatch::Line(as_run_look), with.to_owned()),
+        (Swatch::Line(bare_look), "bare structure".to_owned()),
+    ];
+    let curves = |p: &Panel| {
+        vec![
+            Curve {
+                look: bare_look,
+                points: series(crowd, bare, method, section, &p.name),
+            },
+            Curve {
+                look: as_run_look,
+                points: series(crowd, as_run, method, section, &p.name),
+            },
+        ]
+    };
+    figure(crowd, &name, points, keys, curves)
+}
+
+/// Figure 11's layout: one panel per point on one scale, each with its `curves` (mean line
+/// and markers, ± 1 sd band) and limits, under a legend of `keys`.
+fn figure(
+    crowd: &CrowdReport,
+    name: &str,
+    points: &[Panel],
+    mut keys: Vec<(Swatch, String)>,
+    curves: impl Fn(&Panel) -> Vec<Curve>,
+) -> Drawn<String> {
+    super::svg((WIDTH, HEIGHT), name, |root| {
         let densities: Vec<f64> = crowd.densities.iter().map(|d| d.density_ped_m2).collect();
         let x = density_axis(&densities);
-        let largest = points
-            .iter()
-            .flat_map(|p| {
-                methods
-                    .iter()
-                    .flat_map(|&m| series(crowd, m, section, &p.name))
-            })
+        let drawn: Vec<Vec<Curve>> = points.iter().map(&curves).collect();
+        let largest = (drawn.iter().flatten())
+            .flat_map(|c| &c.points)
             .map(|(_, mean, sd)| mean + sd)
             .fold(0.0, f64::max);
         let scale = Scale::new(points, largest);
@@ -66,10 +147,6 @@ pub fn accelerations(
         );
 
         let (strip, body) = root.split_vertically(LEGEND);
-        let mut keys: Vec<(Swatch, String)> = methods
-            .iter()
-            .map(|&m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
-            .collect();
         keys.push((Swatch::Band(INK, BAND, None), "± 1 sd".into()));
         keys.extend(scale.keys());
         legend(&strip, &keys, 78)?;
@@ -78,7 +155,7 @@ pub fn accelerations(
         let left = 78;
         let share = (WIDTH - left - RIGHT) / points.len().max(1) as u32;
         let mut rest = body;
-        for (i, p) in points.iter().enumerate() {
+        for (i, (p, curves)) in points.iter().zip(&drawn).enumerate() {
             let w = share
                 + if i == 0 { left } else { 0 }
                 + if i + 1 == points.len() { RIGHT } else { 0 };
@@ -108,25 +185,21 @@ pub fn accelerations(
                 }
             };
             let mut c = chart(&area, &x, &y_axis, margins)?;
-            for &m in methods {
-                let look = method_look(m);
-                let s = series(crowd, m, section, &p.name);
-                let upper: Vec<(f64, f64)> =
-                    s.iter().map(|&(d, mean, sd)| (d, mean + sd)).collect();
-                let lower: Vec<(f64, f64)> = s
-                    .iter()
+            for curve in curves {
+                let upper: Vec<(f64, f64)> = (curve.points.iter())
+                    .map(|&(d, mean, sd)| (d, mean + sd))
+                    .collect();
+                let lower: Vec<(f64, f64)> = (curve.points.iter())
                     .map(|&(d, mean, sd)| (d, (mean - sd).max(0.0)))
                     .collect();
-                super::band(&mut c, &upper, &lower, look.colour, BAND)?;
+                super::band(&mut c, &upper, &lower, curve.look.colour, BAND)?;
             }
-            for &m in methods {
-                let look = method_look(m);
-                let means: Vec<(f64, f64)> = series(crowd, m, section, &p.name)
-                    .iter()
+            for curve in curves {
+                let means: Vec<(f64, f64)> = (curve.points.iter())
                     .map(|&(d, mean, _)| (d, mean))
                     .collect();
-                super::line(&mut c, &means, look, 2)?;
-                super::markers(&c, &means, look)?;
+                super::line(&mut c, &means, curve.look, 2)?;
+                super::markers(&c, &means, curve.look)?;
             }
             for l in p.limits.iter().filter(|l| scale.drawn(l)) {
                 super::limit_line(&mut c, l.value, "")?;

@@ -8,7 +8,7 @@ use super::{System, analyse, dominant};
 use crate::model::Scenario;
 use crate::solve::SolveError;
 use crate::solve::crowd_study::footsteps::HeelStrike;
-use crate::solve::frameworks::{self, Solved, Start};
+use crate::solve::frameworks::{self, Input, Solved, Start};
 use crate::solve::grid::TimeGrid;
 use crate::solve::load::Footfall;
 use crate::solve::results::{AttachedResult, DamperPeaks, EffectiveMode, FrequencyResponse, Peaks};
@@ -50,29 +50,19 @@ pub fn with_and_without(
     arm: impl Fn(usize) -> f64,
     attachments: &Attachments,
 ) -> Result<(Solved, Option<AttachedResult<f64>>), SolveError> {
-    let (deck, modes, analysis) = (&scenario.deck, &scenario.modes, &scenario.analysis);
-    let bare = frameworks::analyse_from(
-        excitation.start,
+    let (deck, modes) = (&scenario.deck, &scenario.modes);
+    let input = Input {
+        start: excitation.start,
         deck,
         modes,
-        analysis,
-        excitation.footfalls,
-        excitation.without,
-        &arm,
-    )?;
+        analysis: &scenario.analysis,
+        footfalls: excitation.footfalls,
+    };
+    let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
     if !attachments.any() {
         return Ok((bare, None));
     }
-    let out = analyse(
-        excitation.start,
-        deck,
-        modes,
-        analysis,
-        excitation.footfalls,
-        excitation.with,
-        &arm,
-        attachments,
-    )?;
+    let out = analyse(input, excitation.with, &arm, attachments)?;
     let mut result = AttachedResult {
         without: bare.analysed.results,
         factors_dropped: out.factors_dropped.map(String::from),

@@ -58,7 +58,7 @@
 //! **A crowd realisation** gives one [`Moving`] per pedestrian and pass over the deck, a
 //! track through the places of its heel strikes ([`jobs::crowd_bodies`]; a pedestrian who
 //! walks off the end of the ring and re-enters is two tracks), on the crowd's uniform grid
-//! from [`Start::Equilibrium`]. A body joins at the first node at or after its track's start
+//! from [`frameworks::Start::Equilibrium`]. A body joins at the first node at or after its track's start
 //! and leaves at the last one before its end: quantised to the step, which at the supports
 //! (ψ = 0) costs nothing. Each framework's [`Oscillators::occupants`] holds the bodies'
 //! modal mass averaged over the record; [`System::vibration_modes`] with them (and the
@@ -93,10 +93,10 @@ mod tests;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use crate::model::{Analysis, Deck, GRAVITY, Method, Mode, Pedestrian};
+use crate::model::{Deck, GRAVITY, Method, Pedestrian};
 use crate::plan::WalkPath;
 use crate::solve::SolveError;
-use crate::solve::frameworks::{self, Solved, Start};
+use crate::solve::frameworks::{self, Input, Solved};
 use crate::solve::grid::{TimeGrid, footfall_corners};
 use crate::solve::load::Footfall;
 use crate::solve::modal::{Frameworks, modal_forces};
@@ -240,29 +240,31 @@ pub struct AttachedAnalysis {
     pub coupled: Option<Oscillators>,
 }
 
-/// Runs the methods of `analysis` for `footfalls` on `grid` with `attachments` on the deck,
-/// the structure starting as `start` says (see the module documentation for how the walker
-/// and crowd jobs call it). With nothing of mass attached it is exactly
+/// Runs the methods of `input.analysis` for its footfalls on `grid` with `attachments` on the
+/// deck, the structure starting as `input.start` says (see the module documentation for how
+/// the walker and crowd jobs call it). With nothing of mass attached it is exactly
 /// [`frameworks::analyse_from`], bit for bit, factor method included.
-#[allow(clippy::too_many_arguments)]
 pub fn analyse(
-    start: Start,
-    deck: &Deck,
-    modes: &[Mode],
-    analysis: &Analysis,
-    footfalls: &[Footfall],
+    input: Input,
     grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
     attachments: &Attachments,
 ) -> Result<AttachedAnalysis, SolveError> {
     if !attachments.any() {
         return Ok(AttachedAnalysis {
-            solved: frameworks::analyse_from(start, deck, modes, analysis, footfalls, grid, arm)?,
+            solved: frameworks::analyse_from(input, grid, arm)?,
             factors_dropped: None,
             bending: None,
             coupled: None,
         });
     }
+    let Input {
+        start,
+        deck,
+        modes,
+        analysis,
+        footfalls,
+    } = input;
     let mut analysis = analysis.clone();
     let factors_dropped = analysis
         .methods

@@ -9,7 +9,7 @@ use super::tuning::{self, den_hartog, den_hartog_damper, effective_mass};
 use super::*;
 use crate::model::{Deck, Mode, Path};
 use crate::plan::WalkPath;
-use crate::solve::frameworks::analyse_from;
+use crate::solve::frameworks::{Input, Start, analyse_from};
 use crate::solve::sdof::{self, ModalResponse, StepCache};
 use crate::solve::testing::{analysis, sine_mode, uniform_deck, walker};
 use crate::solve::walk::walk;
@@ -232,16 +232,7 @@ fn a_damper_of_zero_mass_changes_nothing_bit_for_bit() {
         fixed: vec![fixed(MID, 0.0, 3.3, 0.08)],
         moving: vec![c.body(0.0)],
     };
-    let plain = analyse_from(
-        Start::Rest,
-        &c.deck,
-        &c.modes,
-        &c.analysis,
-        &c.walk.footfalls,
-        c.grid(&massless),
-        |_| 2.2,
-    )
-    .unwrap();
+    let plain = analyse_from(c.input(), c.grid(&massless), |_| 2.2).unwrap();
     let out = c.analyse(&massless);
     assert_eq!(out.solved, plain);
     assert_eq!(out.factors_dropped, None);
@@ -770,18 +761,19 @@ impl Crossing {
         attachments.walker_grid(&self.walk.footfalls, self.walk.duration, self.step)
     }
 
+    /// The crossing from rest.
+    fn input(&self) -> Input<'_> {
+        Input {
+            start: Start::Rest,
+            deck: &self.deck,
+            modes: &self.modes,
+            analysis: &self.analysis,
+            footfalls: &self.walk.footfalls,
+        }
+    }
+
     fn analyse(&self, attachments: &Attachments) -> AttachedAnalysis {
-        super::analyse(
-            Start::Rest,
-            &self.deck,
-            &self.modes,
-            &self.analysis,
-            &self.walk.footfalls,
-            self.grid(attachments),
-            |_| 2.2,
-            attachments,
-        )
-        .unwrap()
+        super::analyse(self.input(), self.grid(attachments), |_| 2.2, attachments).unwrap()
     }
 }
 

@@ -240,6 +240,7 @@ fn density_result(
             sum / runs.len() as f64
         }
     };
+    // Every run of a case carries oscillators or none does.
     let attached: Option<Vec<&AttachedResult<f64>>> =
         runs.iter().map(|r| r.attached.as_ref()).collect();
     DensityResult {
@@ -255,14 +256,12 @@ fn density_result(
             &template.results,
             &runs.iter().map(|r| &r.results[..]).collect::<Vec<_>>(),
         ),
-        attached: attached
-            .filter(|a| !a.is_empty())
-            .map(|a| attached_stats(scenario, &a)),
+        attached: attached.and_then(|a| attached_stats(scenario, &a)),
     }
 }
 
-/// The statistics over the runs of each method's results, per point and metric (`runs[i]`
-/// is run i's results, laid out as `layout`); every value is missing without runs.
+/// The statistics over the converged runs of each method's results, per point and metric
+/// (`runs[i]` is run i's results, laid out as `layout`); every value is missing without runs.
 fn method_stats(
     scenario: &Scenario,
     layout: &[MethodResult<f64>],
@@ -284,8 +283,7 @@ fn method_stats(
                     .map(|(p, point)| PointResult {
                         name: point.name.clone(),
                         e: point.e,
-                        metrics: point_stats(runs.iter().map(|run| run[k].points[p].metrics))
-                            .filter(|_| !runs.is_empty()),
+                        metrics: point_stats(runs.iter().map(|run| run[k].points[p].metrics)),
                         vs_coupled: None,
                     })
                     .collect(),
@@ -296,19 +294,24 @@ fn method_stats(
     results
 }
 
-/// The statistics over the runs of what the attached oscillators did (every run has the
-/// same oscillators, in the same order).
-fn attached_stats(scenario: &Scenario, runs: &[&AttachedResult<f64>]) -> AttachedResult<Stats> {
+/// The statistics over the converged runs of what the attached oscillators did (every run has
+/// the same oscillators, in the same order); `None` without runs.
+fn attached_stats(
+    scenario: &Scenario,
+    runs: &[&AttachedResult<f64>],
+) -> Option<AttachedResult<Stats>> {
     let stats = |f: &dyn Fn(&AttachedResult<f64>) -> f64| {
-        Stats::of(&runs.iter().map(|r| f(r)).collect::<Vec<_>>())
+        Stats::over(&runs.iter().map(|r| f(r)).collect::<Vec<_>>())
     };
-    let first = runs[0];
-    let peaks = |p: &Peaks<f64>, of: &dyn Fn(&AttachedResult<f64>) -> &Peaks<f64>| Peaks {
-        method: p.method,
-        stroke: stats(&|r| of(r).stroke),
-        force: stats(&|r| of(r).force),
+    let first = runs.first()?;
+    let peaks = |p: &Peaks<f64>, of: &dyn Fn(&AttachedResult<f64>) -> &Peaks<f64>| {
+        Some(Peaks {
+            method: p.method,
+            stroke: stats(&|r| of(r).stroke)?,
+            force: stats(&|r| of(r).force)?,
+        })
     };
-    AttachedResult {
+    Some(AttachedResult {
         without: method_stats(
             scenario,
             &first.without,
@@ -316,35 +319,39 @@ fn attached_stats(scenario: &Scenario, runs: &[&AttachedResult<f64>]) -> Attache
         ),
         factors_dropped: first.factors_dropped.clone(),
         dampers: (first.dampers.iter().enumerate())
-            .map(|(i, d)| DamperPeaks {
-                damper: d.damper,
-                peaks: peaks(&d.peaks, &|r| &r.dampers[i].peaks),
+            .map(|(i, d)| {
+                Some(DamperPeaks {
+                    damper: d.damper,
+                    peaks: peaks(&d.peaks, &|r| &r.dampers[i].peaks)?,
+                })
             })
-            .collect(),
+            .collect::<Option<_>>()?,
         bodies: (first.bodies.iter().enumerate())
             .map(|(i, b)| peaks(b, &|r| &r.bodies[i]))
-            .collect(),
+            .collect::<Option<_>>()?,
         effective: (first.effective.iter().enumerate())
-            .map(|(i, e)| EffectiveMode {
-                mode: e.mode,
-                method: e.method,
-                frequency: stats(&|r| r.effective[i].frequency),
-                damping: stats(&|r| r.effective[i].damping),
+            .map(|(i, e)| {
+                Some(EffectiveMode {
+                    mode: e.mode,
+                    method: e.method,
+                    frequency: stats(&|r| r.effective[i].frequency)?,
+                    damping: stats(&|r| r.effective[i].damping)?,
+                })
             })
-            .collect(),
-    }
+            .collect::<Option<_>>()?,
+    })
 }
 
-/// The statistics of each metric over the runs; `None` if a run has no estimate (then none
-/// has: whether a method is defined does not depend on the crowd).
+/// The statistics of each metric over the runs; `None` without runs, or if a run has no
+/// estimate (then none has: whether a method is defined does not depend on the crowd).
 fn point_stats(values: impl Iterator<Item = Option<Metrics>>) -> Option<Metrics<Stats>> {
     let values: Vec<Metrics> = values.collect::<Option<_>>()?;
-    let of = |f: fn(&Metrics) -> f64| Stats::of(&values.iter().map(f).collect::<Vec<_>>());
+    let of = |f: fn(&Metrics) -> f64| Stats::over(&values.iter().map(f).collect::<Vec<_>>());
     Some(Metrics {
-        peak_accel: of(|m| m.peak_accel),
-        rms_accel: of(|m| m.rms_accel),
-        peak_velocity: of(|m| m.peak_velocity),
-        peak_displacement: of(|m| m.peak_displacement),
+        peak_accel: of(|m| m.peak_accel)?,
+        rms_accel: of(|m| m.rms_accel)?,
+        peak_velocity: of(|m| m.peak_velocity)?,
+        peak_displacement: of(|m| m.peak_displacement)?,
     })
 }
 
@@ -563,16 +570,14 @@ mod tests {
         );
         let history = |start| {
             let grid = TimeGrid::uniform(0.0, 10.0, 0.005);
-            let a = frameworks::analyse_from(
+            let input = frameworks::Input {
                 start,
-                &s.deck,
-                &s.modes,
-                &s.analysis,
-                &r.footfalls,
-                grid,
-                |_| 0.2,
-            )
-            .unwrap();
+                deck: &s.deck,
+                modes: &s.modes,
+                analysis: &s.analysis,
+                footfalls: &r.footfalls,
+            };
+            let a = frameworks::analyse_from(input, grid, |_| 0.2).unwrap();
             (a.modal.times, a.modal.bending[0].clone().unwrap())
         };
         let (times, rest) = history(Start::Rest);

@@ -204,6 +204,12 @@ impl Stats {
     }
 
     /// The statistics of `values` (at least one, all finite).
+    /// The statistics of the runs `values`; `None` for no run (a density whose realisations
+    /// all diverged has none to state).
+    pub fn over(values: &[f64]) -> Option<Stats> {
+        (!values.is_empty()).then(|| Stats::of(values))
+    }
+
     pub fn of(values: &[f64]) -> Stats {
         assert!(!values.is_empty(), "statistics of no value");
         let n = values.len();
