@@ -126,6 +126,8 @@ pub enum Code {
     ShapeScales,
     /// W109: a crowd denser than the crowd model's calibration (1.5 ped/m²).
     Uncalibrated,
+    /// W110: a walking body's frequency, damping or mass outside its model's range of validity.
+    BodyModel,
     /// E180: a scenario whose estimated work or memory exceeds the budget.
     OverBudget,
     /// E181: `fbs run --trace` names a density or run that the scenario's crowds do not have.
@@ -145,7 +147,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 61] = [
+    pub const ALL: [Code; 62] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -199,6 +201,7 @@ impl Code {
         Code::NoTorsion,
         Code::ShapeScales,
         Code::Uncalibrated,
+        Code::BodyModel,
         Code::OverBudget,
         Code::NoTrace,
         Code::DefaultMethods,
@@ -265,6 +268,7 @@ impl Code {
             Code::NoTorsion => "W107",
             Code::ShapeScales => "W108",
             Code::Uncalibrated => "W109",
+            Code::BodyModel => "W110",
             Code::OverBudget => "E180",
             Code::NoTrace => "E181",
             Code::DefaultMethods => "N100",

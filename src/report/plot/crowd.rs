@@ -1,14 +1,15 @@
 //! The paper's Figure 11 for a crowd case: the mean over the Monte Carlo runs of the peak
 //! acceleration against density with the 95 % confidence interval of the mean (a band, or an
 //! error bar for a single density), one panel per response point on one scale, per framework,
-//! with the limits drawn; and the mean walking speed against Weidmann's law.
+//! with the limits drawn; the same in one framework with the crowd's oscillators (interaction,
+//! dampers) and on the bare structure; and the mean walking speed against Weidmann's law.
 
 use super::limits::{Panel, Scale};
-use super::style::{BLUE, INK, Look, method_label, method_look};
+use super::style::{BLUE, GREY, INK, Look, method_label, method_look};
 use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
-use crate::report::CrowdReport;
 use crate::report::numbers::sig;
-use crate::solve::results::SpeedAtDensity;
+use crate::report::{CrowdReport, DensityReport, MethodReport};
+use crate::solve::results::{SpeedAtDensity, Stats};
 use crate::vocab::Method;
 
 const LEGEND: u32 = 34;
@@ -20,7 +21,6 @@ const GAP: u32 = 20;
 const RIGHT: u32 = 44;
 /// Opacity of the interval bands.
 const BAND: f64 = 0.22;
-
 /// The mean peak acceleration at one density and the 95 % confidence interval of that mean.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Spread {
@@ -34,14 +34,29 @@ struct Spread {
     clipped: bool,
 }
 
-/// The [`Spread`] per density for `method` at `point` of `section`.
-fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Vec<Spread> {
+/// One series of Figure 11: the [`Spread`] of the peak acceleration at each density.
+struct Curve {
+    look: Look,
+    points: Vec<Spread>,
+}
+
+/// The results of one crowd density a curve is drawn from.
+type Results = fn(&DensityReport) -> Option<&[MethodReport<Stats>]>;
+
+/// The [`Spread`] per density of `method`'s peak acceleration at `point` of `section`, in
+/// the results `of` picks.
+fn series(
+    crowd: &CrowdReport,
+    of: Results,
+    method: Method,
+    section: &str,
+    point: &str,
+) -> Vec<Spread> {
     crowd
         .densities
         .iter()
         .filter_map(|d| {
-            let r = d
-                .results
+            let r = of(d)?
                 .iter()
                 .find(|r| r.method == method && r.section == section)?;
             let s = r.points.get(point)?.peak_accel?;
@@ -57,6 +72,16 @@ fn series(crowd: &CrowdReport, method: Method, section: &str, point: &str) -> Ve
         .collect()
 }
 
+/// The results as run (with any dampers and interaction).
+fn as_run(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
+    Some(&d.results)
+}
+
+/// The same crowds on the bare structure.
+fn bare(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
+    d.attached.as_ref().map(|a| &a.without[..])
+}
+
 /// Figure 11 for `crowd` at `section`: `methods` compared at each of `points`.
 pub fn accelerations(
     crowd: &CrowdReport,
@@ -68,21 +93,73 @@ pub fn accelerations(
         "crowd peak acceleration against density {} {section}",
         crowd.case
     );
-    super::svg((WIDTH, HEIGHT), &name, |root| {
+    let keys = methods
+        .iter()
+        .map(|&m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
+        .collect();
+    let curves = |p: &Panel| {
+        (methods.iter())
+            .map(|&m| Curve {
+                look: method_look(m),
+                points: series(crowd, as_run, m, section, &p.name),
+            })
+            .collect()
+    };
+    figure(crowd, &name, points, keys, curves)
+}
+
+/// Figure 11 for `crowd` at `section` in `method`'s framework, as run (`with`, the legend's
+/// name for it: with interaction, dampers or both) and on the bare structure, at each of
+/// `points`.
+pub fn with_and_without(
+    crowd: &CrowdReport,
+    section: &str,
+    points: &[Panel],
+    method: Method,
+    with: &str,
+) -> Drawn<String> {
+    let name = format!(
+        "crowd peak acceleration against density {with} and without {} {section}",
+        crowd.case
+    );
+    let (as_run_look, bare_look) = (method_look(method), Look::dashed(GREY));
+    let keys = vec![
+        (Swatch::Line(as_run_look), with.to_owned()),
+        (Swatch::Line(bare_look), "bare structure".to_owned()),
+    ];
+    let curves = |p: &Panel| {
+        vec![
+            Curve {
+                look: bare_look,
+                points: series(crowd, bare, method, section, &p.name),
+            },
+            Curve {
+                look: as_run_look,
+                points: series(crowd, as_run, method, section, &p.name),
+            },
+        ]
+    };
+    figure(crowd, &name, points, keys, curves)
+}
+
+/// Figure 11's layout: one panel per point on one scale, each with its `curves` (mean line
+/// and markers, 95 % interval of the mean) and limits, under a legend of `keys`.
+fn figure(
+    crowd: &CrowdReport,
+    name: &str,
+    points: &[Panel],
+    mut keys: Vec<(Swatch, String)>,
+    curves: impl Fn(&Panel) -> Vec<Curve>,
+) -> Drawn<String> {
+    super::svg((WIDTH, HEIGHT), name, |root| {
         let densities: Vec<f64> = crowd.densities.iter().map(|d| d.density_ped_m2).collect();
         let x = density_axis(&densities);
-        let largest = points
-            .iter()
-            .flat_map(|p| {
-                methods
-                    .iter()
-                    .flat_map(|&m| series(crowd, m, section, &p.name))
-            })
+        let drawn: Vec<Vec<Curve>> = points.iter().map(&curves).collect();
+        let largest = (drawn.iter().flatten())
+            .flat_map(|c| &c.points)
             .map(|s| s.high)
             .fold(0.0, f64::max);
-        let clipped = points.iter().any(|p| {
-            (methods.iter()).any(|&m| series(crowd, m, section, &p.name).iter().any(|s| s.clipped))
-        });
+        let clipped = (drawn.iter().flatten()).any(|c| c.points.iter().any(|s| s.clipped));
         let scale = Scale::new(points, largest);
         let y = Axis::new(
             "mean peak a [m/s²]",
@@ -91,10 +168,6 @@ pub fn accelerations(
         );
 
         let (strip, body) = root.split_vertically(LEGEND);
-        let mut keys: Vec<(Swatch, String)> = methods
-            .iter()
-            .map(|&m| (Swatch::Line(method_look(m)), method_label(m).to_owned()))
-            .collect();
         let interval = if clipped {
             "95 % CI of the mean, clipped at 0"
         } else {
@@ -108,7 +181,7 @@ pub fn accelerations(
         let left = 78;
         let share = (WIDTH - left - RIGHT) / points.len().max(1) as u32;
         let mut rest = body;
-        for (i, p) in points.iter().enumerate() {
+        for (i, (p, curves)) in points.iter().zip(&drawn).enumerate() {
             let w = share
                 + if i == 0 { left } else { 0 }
                 + if i + 1 == points.len() { RIGHT } else { 0 };
@@ -138,34 +211,31 @@ pub fn accelerations(
                 }
             };
             let mut c = chart(&area, &x, &y_axis, margins)?;
-            for &m in methods {
-                let look = method_look(m);
-                let s = series(crowd, m, section, &p.name);
-                if let [one] = s[..] {
+            for curve in curves {
+                if let [one] = curve.points[..] {
                     // A band over one density has no width: an error bar instead.
-                    super::error_bar(&mut c, one.density, (one.low, one.high), look.colour)?;
+                    super::error_bar(&mut c, one.density, (one.low, one.high), curve.look.colour)?;
                     continue;
                 }
-                let upper: Vec<(f64, f64)> = s.iter().map(|s| (s.density, s.high)).collect();
-                let lower: Vec<(f64, f64)> = s.iter().map(|s| (s.density, s.low)).collect();
-                super::band(&mut c, &upper, &lower, look.colour, BAND)?;
+                let upper: Vec<(f64, f64)> =
+                    (curve.points.iter()).map(|s| (s.density, s.high)).collect();
+                let lower: Vec<(f64, f64)> =
+                    (curve.points.iter()).map(|s| (s.density, s.low)).collect();
+                super::band(&mut c, &upper, &lower, curve.look.colour, BAND)?;
             }
-            for &m in methods {
-                let look = method_look(m);
-                let means: Vec<(f64, f64)> = series(crowd, m, section, &p.name)
-                    .iter()
-                    .map(|s| (s.density, s.mean))
-                    .collect();
-                super::line(&mut c, &means, look, 2)?;
-                super::markers(&c, &means, look)?;
+            for curve in curves {
+                let means: Vec<(f64, f64)> =
+                    (curve.points.iter()).map(|s| (s.density, s.mean)).collect();
+                super::line(&mut c, &means, curve.look, 2)?;
+                super::markers(&c, &means, curve.look)?;
             }
-            let drawn: Vec<_> = p.limits.iter().filter(|l| scale.drawn(l)).collect();
-            for l in &drawn {
+            let limits: Vec<_> = p.limits.iter().filter(|l| scale.drawn(l)).collect();
+            for l in &limits {
                 super::limit_line(&mut c, l.value, "")?;
             }
             if last {
                 let labels: Vec<(f64, String)> =
-                    drawn.iter().map(|l| (l.value, sig(l.value, 3))).collect();
+                    limits.iter().map(|l| (l.value, sig(l.value, 3))).collect();
                 super::right_margin_labels(&area, &c, &labels)?;
             }
         }

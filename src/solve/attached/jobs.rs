@@ -10,7 +10,7 @@ use super::{System, analyse, dominant};
 use crate::model::Scenario;
 use crate::solve::SolveError;
 use crate::solve::crowd_study::footsteps::HeelStrike;
-use crate::solve::frameworks::{self, Solved, Start};
+use crate::solve::frameworks::{self, Input, Solved, Start};
 use crate::solve::grid::TimeGrid;
 use crate::solve::load::Footfall;
 use crate::solve::results::{AttachedResult, DamperPeaks, EffectiveMode, FrequencyResponse, Peaks};
@@ -54,33 +54,22 @@ pub fn with_and_without(
     arm: impl Fn(usize) -> f64,
     attachments: &Attachments,
 ) -> Result<(Solved, Option<AttachedResult<f64>>), SolveError> {
-    let (deck, modes, analysis) = (&scenario.deck, &scenario.modes, &scenario.analysis);
-    let bare = frameworks::analyse_from(
-        excitation.start,
+    let (deck, modes) = (&scenario.deck, &scenario.modes);
+    let input = Input {
+        start: excitation.start,
         deck,
         modes,
-        analysis,
-        excitation.footfalls,
-        excitation.without,
-        &arm,
-    )?;
+        analysis: &scenario.analysis,
+        footfalls: excitation.footfalls,
+    };
+    let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
     if !attachments.any() {
         return Ok((bare, None));
     }
     if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
         return Err(SolveError::Cancelled);
     }
-    let out = analyse(
-        excitation.start,
-        deck,
-        modes,
-        analysis,
-        excitation.footfalls,
-        excitation.with,
-        &arm,
-        attachments,
-        excitation.cancel,
-    )?;
+    let out = analyse(input, excitation.with, &arm, attachments, excitation.cancel)?;
     let mut result = AttachedResult {
         without: bare.analysed.results,
         factors_dropped: out.factors_dropped.map(String::from),
