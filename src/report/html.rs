@@ -787,7 +787,7 @@ impl Page {
                 let panels = panels(report, &crowd.case, &section, &methods, true);
                 let caption = format!(
                     "Crowd {} at {} (as Figure 11a of the reference paper, cited under Provenance): the mean over {} runs of the peak vertical \
-                     acceleration against density, ± 1 standard deviation shaded, {}.{}",
+                     acceleration against density, the 95 % confidence interval of the mean shaded (an error bar at a single density), {}.{}",
                     escape(&crowd.case),
                     escape(&section),
                     crowd.runs,
@@ -843,7 +843,7 @@ impl Page {
         let caption = format!(
             "Crowd {} at {} ({} framework): Figure 11 {with} and on the bare structure (the same \
              realisations, people as moving forces only), the mean over {} runs of the peak \
-             vertical acceleration against density, ± 1 standard deviation shaded.{}",
+             vertical acceleration against density, the 95 % confidence interval of the mean shaded (an error bar at a single density).{}",
             escape(&crowd.case),
             escape(section),
             method,
