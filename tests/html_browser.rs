@@ -151,7 +151,7 @@ fn the_example_report_renders_as_a_page_with_text_and_plots() {
     let html = report::render(&page::report("bumerang-synthetic"), Format::Html, false);
     let path = folder().join("bumerang-synthetic.html");
     std::fs::write(&path, &html).unwrap();
-    let (width, height) = (1000, 16_000);
+    let (width, height) = (1000, 24_000);
     let shot = screenshot(&chromium, &path, (width, height));
     assert_eq!((shot.width, shot.height), (width as usize, height as usize));
     let bottom = shot.last_row();
@@ -169,7 +169,12 @@ fn the_example_report_renders_as_a_page_with_text_and_plots() {
         inked * 100 > 8 * area,
         "only {inked} of {area} pixels are drawn"
     );
-    assert!(coloured * 100 > 3 * area, "only {coloured} coloured pixels");
+    // The code cases' sheets and tables are mostly black on white: 2 % of the page in colour
+    // is the plots' curves, bands and the banner.
+    assert!(
+        coloured * 100 > 2 * area,
+        "only {coloured} coloured pixels of {area}"
+    );
     // The verdict banner sits at the top: amber for inconclusive, tinted inside.
     let (banner_ink, banner_colour) = shot.count((40, 100, 960, 190));
     assert!(

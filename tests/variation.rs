@@ -29,7 +29,13 @@ fn span(analysis_extra: &str) -> String {
 
 fn outputs(scenario: &Checked<Scenario>) -> Vec<(usize, JobOutput)> {
     let jobs = plan::plan(scenario);
-    let out = solve::outputs(scenario, &jobs, Control::default()).unwrap();
+    // Every history kept, so that the comparisons below cover them too (by default only the
+    // nominal variant's drawn histories are kept).
+    let control = Control {
+        record: solve::Record::All,
+        ..Control::default()
+    };
+    let out = solve::outputs(scenario, &jobs, control).unwrap();
     jobs.iter().map(|j| j.variant()).zip(out).collect()
 }
 

@@ -357,7 +357,17 @@ fn every_guide_sees_a_pure_torsion_mode_only_by_the_coupled_method() {
                     Method::Bending => {
                         assert_eq!(values, [Some(0.0); 3], "{} bending", sheet.model)
                     }
-                    Method::Factors => assert!(values.iter().all(Option::is_none)),
+                    // Undefined under a load; with no load every method gives 0.
+                    Method::Factors if l.load_amplitude == 0.0 => {
+                        assert_eq!(values, [Some(0.0); 3], "{} factors", sheet.model)
+                    }
+                    Method::Factors => {
+                        assert!(
+                            values.iter().all(Option::is_none),
+                            "{} factors",
+                            sheet.model
+                        )
+                    }
                 }
             }
         }
