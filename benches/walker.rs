@@ -128,7 +128,9 @@ fn with_oscillators(c: &mut Criterion) {
     let mode = &scenario.modes[0];
     let tmd = den_hartog_damper("tmd", Framework::Coupled, deck, mode, at_c, 0.02).expect("tuned");
     let body = Moving::walker(deck, walker, &job.path, WalkingHuman::default());
+    // The first is the baseline the others' cost is compared with (issue 13: ≤ 2× for a TMD).
     let cases = [
+        ("nothing attached", vec![], vec![]),
         ("1 TMD", vec![tmd.clone()], vec![]),
         ("walker's body", vec![], vec![body.clone()]),
         ("1 TMD and walker's body", vec![tmd], vec![body]),
