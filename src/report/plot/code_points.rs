@@ -111,14 +111,7 @@ fn draw(root: &super::Area, case: &CodeReport, sections: &[Section]) -> Drawn {
             right: GAP,
             ..Margins::default()
         };
-        let y_axis = if i == 0 {
-            y.clone()
-        } else {
-            Axis {
-                title: String::new(),
-                ..y.clone()
-            }
-        };
+        let y_axis = y.in_panel(i);
         let mut c = chart(&area, &eccentricity_axis(&section.points), &y_axis, margins)?;
         point_guides(&mut c, &section.points)?;
         let mut drawn: Vec<f64> = Vec::new();

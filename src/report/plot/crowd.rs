@@ -202,14 +202,7 @@ fn figure(
                 right: if last { RIGHT } else { GAP },
                 ..Margins::default()
             };
-            let y_axis = if i == 0 {
-                y.clone()
-            } else {
-                Axis {
-                    title: String::new(),
-                    ..y.clone()
-                }
-            };
+            let y_axis = y.in_panel(i);
             let mut c = chart(&area, &x, &y_axis, margins)?;
             for curve in curves {
                 if let [one] = curve.points[..] {

@@ -129,6 +129,19 @@ pub struct Axis {
 }
 
 impl Axis {
+    /// This axis for panel `i` of a row of panels on one scale: only the first, leftmost
+    /// panel carries the title.
+    pub fn in_panel(&self, i: usize) -> Axis {
+        Axis {
+            title: if i == 0 {
+                self.title.clone()
+            } else {
+                String::new()
+            },
+            ..self.clone()
+        }
+    }
+
     pub fn new(title: impl Into<String>, range: (f64, f64), intervals: usize) -> Axis {
         Axis {
             title: title.into(),
