@@ -79,7 +79,7 @@ pub fn check(
                     "the default `time step 5 ms` resolves peaks within 0.2 %; leave it out unless you study convergence",
                 )),
     };
-    let variation = variation::check(cx, &vary, modes);
+    let variation = variation::check(cx, &vary, deck, modes);
     let deck = deck?;
     let responses = if responses.is_empty() {
         let modes = modes?;

@@ -85,7 +85,7 @@ pub fn check(cx: &mut Ctx, file: &ast::File, scenario: &Scenario) {
 
 /// `x` with three significant digits and no trailing zeros, as a reader takes in a value at
 /// a glance: `0.04`, `12.2`, `3055`.
-fn shown(x: f64) -> String {
+pub(crate) fn shown(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
@@ -140,33 +140,16 @@ fn deck(cx: &mut Ctx, body: &ast::Block<DeckStmt>, deck: &Deck) {
     let Some(i) = column("mass").or_else(|| column("mass_per_length")) else {
         return;
     };
-    let per_length: Vec<f64> = deck
-        .sections
-        .iter()
-        .zip(tributary_lengths(&deck.sections))
-        .map(|(s, l)| s.mass / l)
-        .collect();
-    // The section farthest outside the range, by ratio.
-    let distance = |x: f64| (x / MASS_PER_LENGTH.0).min(MASS_PER_LENGTH.1 / x);
-    let Some((k, &worst)) = per_length
-        .iter()
-        .enumerate()
-        .filter(|(_, x)| outside(MASS_PER_LENGTH, **x))
-        .min_by(|a, b| distance(*a.1).total_cmp(&distance(*b.1)))
-    else {
+    let Some((k, worst)) = mass_outlier(deck, 1.0) else {
         return;
     };
     let (written, header) = unit(i);
-    let in_tonnes = if worst >= 1000.0 {
-        format!("{} t/m", shown(worst / 1000.0))
-    } else {
-        format!("{} kg/m", shown(worst))
-    };
     let p = Problem::new(
         Code::MassPerLength,
         format!(
-            "section `{}` has {in_tonnes} of deck",
-            deck.sections[k].name
+            "section `{}` has {} of deck",
+            deck.sections[k].name,
+            per_length(worst)
         ),
         format!("read in `{written}`"),
         format!(
@@ -182,51 +165,78 @@ fn deck(cx: &mut Ctx, body: &ast::Block<DeckStmt>, deck: &Deck) {
     );
 }
 
+/// The section whose mass per length of deck, with every mass times `factor`, lies farthest
+/// outside [`MASS_PER_LENGTH`] (by ratio), and that mass per length (W101).
+pub(crate) fn mass_outlier(deck: &Deck, factor: f64) -> Option<(usize, f64)> {
+    let distance = |x: f64| (x / MASS_PER_LENGTH.0).min(MASS_PER_LENGTH.1 / x);
+    (deck.sections.iter())
+        .zip(tributary_lengths(&deck.sections))
+        .map(|(s, l)| factor * s.mass / l)
+        .enumerate()
+        .filter(|&(_, x)| outside(MASS_PER_LENGTH, x))
+        .min_by(|a, b| distance(a.1).total_cmp(&distance(b.1)))
+}
+
+/// A mass per length of deck as it reads best: `850 kg/m`, `12.5 t/m`.
+pub(crate) fn per_length(x: f64) -> String {
+    if x >= 1000.0 {
+        format!("{} t/m", shown(x / 1000.0))
+    } else {
+        format!("{} kg/m", shown(x))
+    }
+}
+
 fn mode(cx: &mut Ctx, name: &ast::Name, body: &ast::Block<ModeStmt>, m: &Mode, deck: &Deck) {
     for stmt in &body.stmts {
-        match &stmt.kind {
-            ModeStmt::Damping(q) if outside(DAMPING, m.damping) => cx.warn(
-                Problem::new(
-                    Code::Damping,
-                    format!(
-                        "mode `{}` has {} % damping",
-                        name.text,
-                        shown(100.0 * m.damping)
-                    ),
-                    "outside the 0.1 … 5 % of footbridges",
-                    "structural damping of footbridges is 0.4 % (steel) to 1.3 % (reinforced \
-                     concrete) in the Sétra guide's design values: check the value (0.6 % typed as 6 %?)",
-                ),
-                q.span,
-            ),
+        let problem = match &stmt.kind {
+            ModeStmt::Damping(q) => damping(&name.text, m.damping).map(|p| (p, q.span)),
             ModeStmt::Frequency(q) => {
-                let f = m.frequency / std::f64::consts::TAU;
-                if m.frequency > HIGH_FREQUENCY && !outside(PACING, f) {
-                    cx.warn(
-                        Problem::new(
-                            Code::CircularFrequency,
-                            format!(
-                                "mode `{}` at {} Hz would be {} Hz if this is ω in rad/s",
-                                name.text,
-                                shown(m.frequency),
-                                shown(f)
-                            ),
-                            "above the walking frequencies, but f / 2π is one of them",
-                            format!(
-                                "a natural frequency is f = ω / 2π: write `frequency {} Hz` if {} is \
-                                 the circular frequency ω",
-                                shown(f),
-                                shown(m.frequency)
-                            ),
-                        ),
-                        q.span,
-                    );
-                }
+                circular_frequency(&name.text, m.frequency).map(|p| (p, q.span))
             }
-            ModeStmt::Shape(t) => shape(cx, name, t, m, deck),
-            ModeStmt::Damping(_) => {}
+            ModeStmt::Shape(t) => {
+                shape(cx, name, t, m, deck);
+                None
+            }
+        };
+        if let Some((p, at)) = problem {
+            cx.warn(p, at);
         }
     }
+}
+
+/// W102 for mode `name` with the damping ratio `xi`, if outside that of footbridges.
+pub(crate) fn damping(name: &str, xi: f64) -> Option<Problem> {
+    outside(DAMPING, xi).then(|| {
+        Problem::new(
+            Code::Damping,
+            format!("mode `{name}` has {} % damping", shown(100.0 * xi)),
+            "outside the 0.1 … 5 % of footbridges",
+            "structural damping of footbridges is 0.4 % (steel) to 1.3 % (reinforced \
+             concrete) in the Sétra guide's design values: check the value (0.6 % typed as 6 %?)",
+        )
+    })
+}
+
+/// W103 for mode `name` at `f` Hz, if f is above the walking frequencies and f / 2π is one.
+pub(crate) fn circular_frequency(name: &str, f: f64) -> Option<Problem> {
+    let over = f / std::f64::consts::TAU;
+    (f > HIGH_FREQUENCY && !outside(PACING, over)).then(|| {
+        Problem::new(
+            Code::CircularFrequency,
+            format!(
+                "mode `{name}` at {} Hz would be {} Hz if this is ω in rad/s",
+                shown(f),
+                shown(over)
+            ),
+            "above the walking frequencies, but f / 2π is one of them",
+            format!(
+                "a natural frequency is f = ω / 2π: write `frequency {} Hz` if {} is the \
+                 circular frequency ω",
+                shown(over),
+                shown(f)
+            ),
+        )
+    })
 }
 
 /// W107 and W108: how the edge motion of torsion, |φ_θ| × half the width, compares with φ_w.

@@ -5,7 +5,7 @@ use crate::diag::{Code, Problem, did_you_mean};
 use crate::model::loads::{MAX_VALUES, expand};
 use crate::model::modes::{DAMPING, FREQUENCY};
 use crate::model::units::{self, Dim, Slot};
-use crate::model::{Bounds, Ctx, Mode, Parameter, Vary, repeated};
+use crate::model::{Bounds, Ctx, Deck, Mode, Parameter, Vary, plausibility, repeated};
 use crate::source::Span;
 use crate::syntax::ast::{self, Quantity, Values};
 
@@ -26,6 +26,7 @@ const MASS_FACTOR: Bounds = Bounds {
 pub fn check(
     cx: &mut Ctx,
     lines: &[(&ast::Vary, Span)],
+    deck: Option<&Deck>,
     modes: Option<&[Mode]>,
 ) -> Option<Vec<Vary>> {
     let mut out: Vec<(Vary, Span)> = Vec::new();
@@ -35,7 +36,7 @@ pub fn check(
             ok = false;
             continue;
         };
-        let Some(axis) = axis(cx, line, span, modes) else {
+        let Some(axis) = axis(cx, line, span, deck, modes) else {
             ok = false;
             continue;
         };
@@ -72,7 +73,13 @@ pub fn check(
 }
 
 /// One `vary` line.
-fn axis(cx: &mut Ctx, line: &ast::Vary, span: Span, modes: &[Mode]) -> Option<Vary> {
+fn axis(
+    cx: &mut Ctx,
+    line: &ast::Vary,
+    span: Span,
+    deck: Option<&Deck>,
+    modes: &[Mode],
+) -> Option<Vary> {
     let target = &line.target;
     let parameter = match line.parameter.text.as_str() {
         "mass" if target.text == "deck" => Parameter::DeckMass,
@@ -151,6 +158,9 @@ fn axis(cx: &mut Ctx, line: &ast::Vary, span: Span, modes: &[Mode]) -> Option<Va
     let written = values(cx, &line.values, scale)?;
     let mut values = Vec::with_capacity(written.len() + 1);
     let mut bad = false;
+    // The scenario's own value is warned about where it is written; its variants only when
+    // they, and not it, look like a slip.
+    let nominal_implausible = implausible(parameter, nominal, deck, modes).is_some();
     for (x, at) in written {
         let v = if relative { nominal * (1.0 + x) } else { x };
         // A value within rounding of the nominal one is the nominal one, so that the nominal
@@ -164,6 +174,11 @@ fn axis(cx: &mut Ctx, line: &ast::Vary, span: Span, modes: &[Mode]) -> Option<Va
         if let Err(p) = bounds.check(&what, v) {
             cx.error(p, at);
             bad = true;
+        } else if v != nominal
+            && !nominal_implausible
+            && let Some(p) = implausible(parameter, v, deck, modes)
+        {
+            cx.warn(p, at);
         }
         if values.contains(&v) {
             cx.error(
@@ -215,6 +230,41 @@ fn axis(cx: &mut Ctx, line: &ast::Vary, span: Span, modes: &[Mode]) -> Option<Va
         nominal: nominal_at,
         relative,
     })
+}
+
+/// The plausibility warning (W101–W103) that the value `v` of `parameter` would get if the
+/// scenario were written with it: a study is as prone to a unit slip as the value it varies.
+fn implausible(
+    parameter: Parameter,
+    v: f64,
+    deck: Option<&Deck>,
+    modes: &[Mode],
+) -> Option<Problem> {
+    match parameter {
+        Parameter::Frequency(m) => plausibility::circular_frequency(&modes[m].name, v),
+        Parameter::Damping(m) => plausibility::damping(&modes[m].name, v),
+        Parameter::DeckMass => {
+            let deck = deck?;
+            let (k, worst) = plausibility::mass_outlier(deck, v)?;
+            Some(Problem::new(
+                Code::MassPerLength,
+                format!(
+                    "at mass factor {}, section `{}` has {} of deck",
+                    plausibility::shown(v),
+                    deck.sections[k].name,
+                    plausibility::per_length(worst)
+                ),
+                "outside the masses of footbridge decks",
+                format!(
+                    "footbridge decks weigh {} kg/m to {} t/m: the factor multiplies every \
+                     section's mass (1 is the deck as given; a change is written in %, \
+                     `-10 % to +10 % step 5 %`)",
+                    plausibility::MASS_PER_LENGTH.0,
+                    plausibility::MASS_PER_LENGTH.1 / 1000.0
+                ),
+            ))
+        }
+    }
 }
 
 fn parameter_word(p: Parameter) -> &'static str {
