@@ -270,8 +270,6 @@ pub struct Vary {
     pub values: Vec<f64>,
     /// Index into `values` of the scenario's own value.
     pub nominal: usize,
-    /// Whether the line was written as changes in % of the nominal value.
-    pub relative: bool,
 }
 
 /// What a `vary` line changes.

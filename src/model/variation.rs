@@ -228,7 +228,6 @@ fn axis(
         parameter,
         values,
         nominal: nominal_at,
-        relative,
     })
 }
 
