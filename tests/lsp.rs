@@ -579,6 +579,30 @@ fn imported_csv_files_are_read_beside_the_scenario_and_checked_again_when_they_c
         "{hover}"
     );
 
+    // Inside an import's string, the folders and CSV files beside the scenario complete.
+    let import = find(&text, "sections from", "\"data/", 0) + 1;
+    let mut version = 1;
+    for (typed, want) in [
+        ("", vec!["data/ (19)"]),
+        (
+            "data/",
+            vec!["two-modes-sections.csv (17)", "two-modes-v1.csv (17)"],
+        ),
+    ] {
+        let edited = format!("{}{typed}\"{}", &text[..import], &text[import..]);
+        let edited = edited.replacen("data/two-modes-sections.csv\"", "", 1);
+        version += 1;
+        change(&mut c, &scenario_uri, version, &edited);
+        let cursor = import + typed.len();
+        let items = c.request(
+            "textDocument/completion",
+            at(&scenario_uri, &edited, cursor),
+        );
+        assert_eq!(labels(&items), want, "after `from \"{typed}`");
+    }
+    version += 1;
+    change(&mut c, &scenario_uri, version, &text);
+
     // The CSV file is broken on disk: its error shows in it and at the import.
     let table = std::fs::read_to_string(&csv).unwrap();
     std::fs::write(&csv, table.replacen("S1,2,1500", "S1,2,15O0", 1)).unwrap();

@@ -6,7 +6,9 @@ use lsp_types::{CompletionItem, CompletionItemKind, CompletionTextEdit, TextEdit
 
 use super::analysis::Analysis;
 use super::context::Context;
+use super::import_paths;
 use super::index::Kind as Name;
+use super::tokens::Token;
 use super::vocabulary::{self, Start};
 use crate::catalogue;
 use crate::model::{SetraClass, TrafficClass, UknaClass, units};
@@ -16,16 +18,16 @@ use crate::syntax;
 pub fn complete(analysis: &Analysis, offset: usize) -> Vec<CompletionItem> {
     let text = analysis.text();
     let offset = crate::source::floor_char_boundary(text, offset);
-    // Strings are titles, names and paths: nothing to complete inside one.
-    let inside_string = super::tokens::at(&analysis.tokens, offset).is_some_and(|t| {
+    // Strings are titles, names and paths: only an import's path is completed.
+    let string = super::tokens::at(&analysis.tokens, offset).filter(|t| {
         let quoted = t.text(text);
         let closed = quoted.len() > 1 && quoted.ends_with('"');
         t.kind == super::tokens::Kind::Str
             && offset > t.span.start as usize
             && (offset < t.span.end as usize || !closed)
     });
-    if inside_string {
-        return Vec::new();
+    if let Some(string) = string {
+        return import_path(analysis, string, offset);
     }
     let start = word_start(text, offset);
     let cx = Context::new(analysis, start);
@@ -72,6 +74,35 @@ pub fn complete(analysis: &Analysis, offset: usize) -> Vec<CompletionItem> {
     }
     let mut seen = std::collections::HashSet::new();
     out.items.retain(|i| seen.insert(i.label.clone()));
+    out.items
+}
+
+/// The folders and CSV files that may follow the path typed in an import's string.
+fn import_path(analysis: &Analysis, string: Token, offset: usize) -> Vec<CompletionItem> {
+    let Some(scenario) = &analysis.snapshot.path else {
+        return Vec::new();
+    };
+    let text = analysis.text();
+    let Some((name_at, entries)) =
+        import_paths::complete(text, &analysis.tokens, string, offset, scenario)
+    else {
+        return Vec::new();
+    };
+    let cx = Context::new(analysis, name_at);
+    let mut out = Completions {
+        analysis,
+        cx: &cx,
+        items: Vec::new(),
+        replace: (name_at, offset),
+    };
+    for e in entries {
+        let kind = if e.folder {
+            CompletionItemKind::FOLDER
+        } else {
+            CompletionItemKind::FILE
+        };
+        out.push(&e.label, kind, None);
+    }
     out.items
 }
 

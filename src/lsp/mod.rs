@@ -11,7 +11,8 @@
 //! - [`analysis`], [`diagnostics`]: one run of the front end and its diagnostics;
 //! - [`tokens`], [`context`], [`vocabulary`]: the words at and before the cursor, and what the
 //!   grammar and `grammar/LANGUAGE.md` say about them;
-//! - [`hover`], [`completion`], [`index`], [`definition`], [`symbols`]: the answers.
+//! - [`hover`], [`completion`] (with [`import_paths`]), [`index`], [`definition`],
+//!   [`symbols`]: the answers.
 
 // `lsp_types::Uri` keeps parsing data in a `Cell`, but hashes and compares by its text, which
 // never changes: it is a sound map key.
@@ -26,6 +27,7 @@ mod definition;
 mod diagnostics;
 pub mod documents;
 mod hover;
+mod import_paths;
 mod index;
 mod lines;
 pub mod server;
