@@ -114,13 +114,13 @@ fn draw(root: &super::Area, case: &CodeReport, sections: &[Section]) -> Drawn {
         let y_axis = y.in_panel(i);
         let mut c = chart(&area, &eccentricity_axis(&section.points), &y_axis, margins)?;
         point_guides(&mut c, &section.points)?;
-        let mut drawn: Vec<f64> = Vec::new();
+        let mut drawn: Vec<(f64, String)> = Vec::new();
         for l in section.points.iter().flat_map(|p| &p.limits) {
-            if scale.drawn(l) && !drawn.contains(&l.value) {
-                drawn.push(l.value);
-                super::limit_line(&mut c, l.value, &l.tag())?;
+            if scale.drawn(l) && !drawn.iter().any(|(y, _)| *y == l.value) {
+                drawn.push((l.value, l.tag()));
             }
         }
+        super::limit_lines(&mut c, &drawn)?;
         // Factors first and bending-only last: where the methods agree (a mode without
         // torsion), each marker still shows round the one drawn over it.
         for &m in methods.iter().rev() {

@@ -224,7 +224,7 @@ fn figure(
             }
             let limits: Vec<_> = p.limits.iter().filter(|l| scale.drawn(l)).collect();
             for l in &limits {
-                super::limit_line(&mut c, l.value, "")?;
+                super::limit_line(&mut c, l.value)?;
             }
             if last {
                 let labels: Vec<(f64, String)> =

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 
 use super::decimate::{peak, running_envelope};
 use super::limits::{Panel, Scale};
-use super::style::{INK, method_label, method_look};
+use super::style::{method_label, method_look};
 use super::{Axis, Drawn, Margins, Swatch, WIDTH, axes, chart, legend, title};
 use crate::report::numbers::sig;
 use crate::report::{History, WalkerReport};
@@ -158,12 +158,13 @@ fn draw(
                 super::markers(&c, &[at], look)?;
             }
         }
-        for l in p.limits.iter().filter(|l| scale.drawn(l)) {
-            super::limit_line(&mut c, l.value, &format!("±{}", l.tag()))?;
-            c.draw_series(LineSeries::new(
-                [(t0, -l.value), (t_end, -l.value)],
-                INK.stroke_width(2),
-            ))?;
+        let limits: Vec<(f64, String)> = (p.limits.iter())
+            .filter(|l| scale.drawn(l))
+            .map(|l| (l.value, format!("±{}", l.tag())))
+            .collect();
+        super::limit_lines(&mut c, &limits)?;
+        for (y, _) in &limits {
+            super::limit_line(&mut c, -y)?;
         }
     }
     Ok(())

@@ -310,18 +310,31 @@ fn error_bar(chart: &mut Chart, x: f64, y: (f64, f64), colour: RGBColor) -> Draw
     Ok(())
 }
 
-/// A horizontal limit line at `y` across the chart, and `text` above it at its right end.
-fn limit_line(chart: &mut Chart, y: f64, text: &str) -> Drawn {
+/// A horizontal limit line at `y` across the chart.
+fn limit_line(chart: &mut Chart, y: f64) -> Drawn {
     let (x0, x1) = (chart.x_range().start, chart.x_range().end);
     chart.draw_series(LineSeries::new([(x0, y), (x1, y)], INK.stroke_width(2)))?;
-    if text.is_empty() {
-        return Ok(());
+    Ok(())
+}
+
+/// A limit line for each `(y, text)`, with its text above it at its right end inside the
+/// chart; texts of limits a few pixels apart are moved apart rather than drawn over each other.
+fn limit_lines(chart: &mut Chart, limits: &[(f64, String)]) -> Drawn {
+    for (y, _) in limits {
+        limit_line(chart, *y)?;
     }
-    let at = chart.backend_coord(&(x1, y));
+    let end = chart.x_range().end;
     let area = chart.plotting_area().strip_coord_spec();
     let origin = area.get_base_pixel();
-    let local = (at.0 - origin.0 - 5, at.1 - origin.1 - 3);
-    boxed(&area, text, local, TICK, (HPos::Right, VPos::Bottom))
+    let at: Vec<(i32, i32)> = (limits.iter())
+        .map(|(y, _)| chart.backend_coord(&(end, *y)))
+        .map(|at| (at.0 - origin.0 - 5, at.1 - origin.1 - 3))
+        .collect();
+    let rows = spread(&at.iter().map(|a| a.1).collect::<Vec<_>>(), LABEL_GAP);
+    for (((x, _), y), (_, text)) in at.iter().zip(rows).zip(limits) {
+        boxed(&area, text, (*x, y), TICK, (HPos::Right, VPos::Bottom))?;
+    }
+    Ok(())
 }
 
 /// Each `(y, text)` in the margin right of `chart`'s plotting area on `area`, level with its

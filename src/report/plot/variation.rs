@@ -131,7 +131,7 @@ pub fn responses(v: &VariationReport, axis: usize, series: &[&VariedResponse]) -
             super::markers(&c, &p, look(i))?;
         }
         for &l in &drawn {
-            super::limit_line(&mut c, l, "")?;
+            super::limit_line(&mut c, l)?;
         }
         let labels: Vec<(f64, String)> = drawn.iter().map(|&l| (l, sig(l, 3))).collect();
         super::right_margin_labels(&body, &c, &labels)?;
