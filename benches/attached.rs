@@ -119,12 +119,13 @@ fn crowd_structure(c: &mut Criterion) {
         modes: &scenario.modes,
         analysis: &scenario.analysis,
         footfalls: &footfalls,
+        cancel: None,
     };
     group.bench_function("1.0 ped/m², footfalls only", |b| {
         b.iter(|| frameworks::analyse_from(input, grid(), centreline).expect("solves"))
     });
     group.bench_function(format!("1.0 ped/m², with interaction ({n} bodies)"), |b| {
-        b.iter(|| attached::analyse(input, grid(), centreline, &attachments, None).expect("solves"))
+        b.iter(|| attached::analyse(input, grid(), centreline, &attachments).expect("solves"))
     });
     group.finish();
 }

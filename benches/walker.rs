@@ -106,8 +106,9 @@ fn crossing(
         modes: &scenario.modes,
         analysis: &scenario.analysis,
         footfalls: &walk.footfalls,
+        cancel: None,
     };
-    attached::analyse(input, grid, arm, attachments, None).expect("solves")
+    attached::analyse(input, grid, arm, attachments).expect("solves")
 }
 
 fn with_oscillators(c: &mut Criterion) {

@@ -309,15 +309,36 @@ fn runs_cuts_every_crowd_to_a_quick_look_and_says_so() {
 #[test]
 fn an_interrupted_run_writes_no_report() {
     let out_dir = tempfile::tempdir().unwrap();
+    let args = [
+        "run".as_ref(),
+        "scenarios/bumerang-synthetic.fbs".as_ref(),
+        "--out".as_ref(),
+        out_dir.path().as_os_str(),
+    ];
+    let (out, waited) = interrupted(&args, std::time::Duration::from_millis(1500));
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    // Measured 0.03–0.13 s in a debug build on two cores shared with five other builds; the
+    // bound leaves a factor of fifteen for a slower CI machine (the issue asks for one second).
+    assert!(waited.as_secs_f64() < 2.0, "exited {waited:?} after Ctrl-C");
+    assert!(text(&out.stderr).contains("interrupted; no report was written"));
+    assert!(files_in(out_dir.path()).is_empty());
+}
+
+/// Sends Ctrl-C to `fbs ARGS` (run in the repository) after `after`, and returns its output
+/// and how long it took to exit once interrupted.
+#[cfg(unix)]
+fn interrupted(
+    args: &[&std::ffi::OsStr],
+    after: std::time::Duration,
+) -> (Output, std::time::Duration) {
     let child = Command::new(env!("CARGO_BIN_EXE_fbs"))
-        .args(["run", "scenarios/bumerang-synthetic.fbs", "--out"])
-        .arg(out_dir.path())
+        .args(args)
         .current_dir(root())
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    std::thread::sleep(after);
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -325,13 +346,61 @@ fn an_interrupted_run_writes_no_report() {
     assert!(kill.success());
     let interrupted = std::time::Instant::now();
     let out = child.wait_with_output().unwrap();
-    let waited = interrupted.elapsed();
+    (out, interrupted.elapsed())
+}
+
+/// Ctrl-C during a crowd study with interaction, in a realisation's structural solve: the
+/// Bumerang-like deck with eight modes, so that after the crowd simulation (about 5 s in a
+/// debug build here) the modal forces and oscillators without the bodies, then the forces
+/// with them, take about 9 s before the integration with the bodies starts. Before the
+/// forces, the oscillators and the metrics looked at the flag, Ctrl-C at 7 s or 8 s waited
+/// 1–3 s for them here (18–20 s for the Bumerang-like example's study); now 0.02 s. The
+/// issue asks for one second. On a machine twice as fast or as slow the interrupt lands in
+/// the crowd simulation or the integration with the bodies instead, which stop at once.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_crowd_study_with_interaction_exits_promptly() {
+    let tmd = include_str!("../scenarios/bumerang-tmd.fbs");
+    let deck_and_mode = &tmd[..tmd.find("# A tuned mass damper").unwrap()];
+    let v2 = &tmd[tmd.find("mode V2 {").unwrap()..];
+    let v2 = &v2[..v2.find("\n}\n").unwrap() + 3];
+    let copies: String = (1..8)
+        .map(|k| {
+            v2.replace("mode V2", &format!("mode V2_{k}")).replace(
+                "frequency 3.38 Hz",
+                &format!("frequency {:.2} Hz", 3.38 - 0.05 * k as f64),
+            )
+        })
+        .collect();
+    let crowd = "crowd flow {
+  density 0.7 ped/m^2
+  runs 40
+  speed normal(1.34 m/s, 0.26 m/s)
+  mass lognormal(73.85 kg, 15.68 kg)
+  duration 120 s
+  warmup 5 s
+  seed 1
+  interaction { model shahabpoor-2016 }
+}
+analysis { response at S22 points A, G, C }
+";
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bridge.fbs");
+    std::fs::write(&file, format!("{deck_and_mode}{copies}{crowd}")).unwrap();
+    let out_dir = dir.path().join("out");
+    let args = [
+        "run".as_ref(),
+        file.as_os_str(),
+        "--threads".as_ref(),
+        "1".as_ref(),
+        "--out".as_ref(),
+        out_dir.as_os_str(),
+    ];
+    let (out, waited) = interrupted(&args, std::time::Duration::from_secs(7));
     assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
-    // Measured 0.03–0.13 s in a debug build on two cores shared with five other builds; the
-    // bound leaves a factor of fifteen for a slower CI machine (the issue asks for one second).
-    assert!(waited.as_secs_f64() < 2.0, "exited {waited:?} after Ctrl-C");
+    assert!(waited.as_secs_f64() < 1.0, "exited {waited:?} after Ctrl-C");
     assert!(text(&out.stderr).contains("interrupted; no report was written"));
-    assert!(files_in(out_dir.path()).is_empty());
+    assert!(files_in(&out_dir).is_empty());
 }
 
 /// Issue 15: two runs writing report sets of the same name into one folder at once leave one

@@ -21,10 +21,11 @@
 //! estimate is for a response at resonance; the measured error at 5 ms on the Bumerang-like
 //! example (3.38 Hz) is 0.06 %, so the spec's 0.2 % holds with a margin of two or more.
 
+use std::sync::atomic::AtomicBool;
+
 use serde::Serialize;
 
 use crate::model::{Analysis, Deck, Method, Mode, Response};
-use crate::solve::SolveError;
 use crate::solve::grid::TimeGrid;
 use crate::solve::load::Footfall;
 use crate::solve::metrics;
@@ -34,6 +35,7 @@ use crate::solve::results::{
     PointResult, Profile, SectionFactors, Undefined,
 };
 use crate::solve::sdof::{ModalResponse, Oscillator, StepCache, integrate_all};
+use crate::solve::{SolveError, check_cancel};
 
 pub use crate::model::FORCE_INTERPOLATION_TOLERANCE;
 
@@ -82,12 +84,18 @@ impl Solved {
             Method::Coupled => &self.modal.coupled,
             Method::Bending | Method::Factors => &self.modal.bending,
         };
-        let mut out = vec![0.0; self.modal.times.len()];
-        for (w, history) in self.weights[result][point].iter().zip(modal) {
-            if let (Some(a), true) = (history, *w != 0.0) {
-                for (o, x) in out.iter_mut().zip(a) {
-                    *o += w * x;
-                }
+        let mut terms = (self.weights[result][point].iter().zip(modal))
+            .filter_map(|(&w, history)| Some((w, history.as_ref()?)))
+            .filter(|&(w, _)| w != 0.0);
+        // The first term initialises the sum (0 + w x, as adding it to zeros would), the
+        // others are added to it.
+        let Some((w, a)) = terms.next() else {
+            return vec![0.0; self.modal.times.len()];
+        };
+        let mut out: Vec<f64> = a.iter().map(|x| 0.0 + w * x).collect();
+        for (w, a) in terms {
+            for (o, x) in out.iter_mut().zip(a) {
+                *o += w * x;
             }
         }
         out
@@ -122,6 +130,8 @@ impl Solved {
     /// Peak |a| at eccentricities `es` of response `response` (deck section `section`):
     /// coupled max_t |Σ_j (φ_w,j + φ_θ,j e) Q̈_j| (Eq. 16–17), bending max_t |Σ_j φ_w,j q̈_j|.
     /// Taken on the nodes, without the refinement between them, so up to (ωh)²/8 low: for plots.
+    /// With one mode in a framework the peaks follow from that mode's history without a pass
+    /// per eccentricity, to the same bits (see [`single_mode_profile`]).
     pub fn peak_profile(
         &self,
         modes: &[Mode],
@@ -142,22 +152,26 @@ impl Solved {
             }
             any.then_some(sum)
         };
-        let bending = combine(&self.modal.bending, &|m| m.phi_w[section])
-            .map(|a| a.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
-        let translation = combine(&self.modal.coupled, &|m| m.phi_w[section]);
-        let rotation = combine(&self.modal.coupled, &|m| m.phi_theta[section]);
-        // One pass over the history keeps every eccentricity's running peak: the inner loop
-        // over the eccentricities is branch-free and vectorises, where one pass per
-        // eccentricity read the two histories 41 times.
-        let coupled = translation.zip(rotation).map(|(w, theta)| {
-            let mut peak = vec![0.0_f64; es.len()];
-            for (&w, &t) in w.iter().zip(&theta) {
-                for (p, &e) in peak.iter_mut().zip(es) {
-                    *p = p.max((w + e * t).abs());
-                }
+        let bending = match only_history(&self.modal.bending) {
+            // |φ_w x| rounds monotonically in |x|: its largest value is at the largest |x|.
+            Some((j, a)) => Some((modes[j].phi_w[section] * metrics::max_abs(a)).abs()),
+            None => combine(&self.modal.bending, &|m| m.phi_w[section])
+                .map(|a| a.iter().fold(0.0_f64, |m, v| m.max(v.abs()))),
+        };
+        let coupled = match only_history(&self.modal.coupled) {
+            Some((j, a)) => {
+                let mode = &modes[j];
+                let shape = (mode.phi_w[section], mode.phi_theta[section]);
+                Some(single_mode_profile(a, shape, es))
             }
-            peak
-        });
+            None => {
+                let translation = combine(&self.modal.coupled, &|m| m.phi_w[section]);
+                let rotation = combine(&self.modal.coupled, &|m| m.phi_theta[section]);
+                translation
+                    .zip(rotation)
+                    .map(|(w, theta)| summed_profile(&w, &theta, es))
+            }
+        };
         Profile {
             response,
             section,
@@ -183,6 +197,61 @@ impl Solved {
             })
             .collect()
     }
+}
+
+/// The mode and history of the only mode with a history, if exactly one has.
+fn only_history(histories: &[Option<Vec<f64>>]) -> Option<(usize, &[f64])> {
+    let mut with = histories
+        .iter()
+        .enumerate()
+        .filter_map(|(j, h)| Some((j, h.as_deref()?)));
+    match (with.next(), with.next()) {
+        (Some(only), None) => Some(only),
+        _ => None,
+    }
+}
+
+/// max_t |w_t + e θ_t| at each eccentricity e, in one pass over the histories: the inner loop
+/// over the eccentricities is branch-free and vectorises, where one pass per eccentricity read
+/// the two histories 41 times.
+fn summed_profile(w: &[f64], theta: &[f64], es: &[f64]) -> Vec<f64> {
+    let mut peak = vec![0.0_f64; es.len()];
+    for (&w, &t) in w.iter().zip(theta) {
+        for (p, &e) in peak.iter_mut().zip(es) {
+            *p = p.max((w + e * t).abs());
+        }
+    }
+    peak
+}
+
+/// [`summed_profile`] of one mode's history `a` with shape `(φ_w, φ_θ)` at the section, to
+/// the same bits: w_t = φ_w a_t and θ_t = φ_θ a_t, each rounded, then w_t + e θ_t.
+///
+/// Where φ_w and e φ_θ have the same sign, every rounding is monotone in a_t, and odd, so
+/// the peak is at the largest |a_t|. Where they cancel, the rounded value stays within
+/// 4 ε (|φ_w| + |e φ_θ|) |a_t| of (φ_w + e φ_θ) a_t, so only the blocks of nodes whose
+/// largest |a_t| could beat the peak at the largest |a_t| are looked at, node by node: those
+/// around it, and for an e near the torsional node of the section, more.
+fn single_mode_profile(a: &[f64], (phi_w, phi_theta): (f64, f64), es: &[f64]) -> Vec<f64> {
+    let value = |x: f64, e: f64| (phi_w * x + e * (phi_theta * x)).abs();
+    let blocks: Vec<f64> = a.chunks(metrics::BLOCK).map(metrics::max_abs).collect();
+    let largest = metrics::max_abs(&blocks);
+    es.iter()
+        .map(|&e| {
+            let mut peak = value(largest, e);
+            let (along, twist) = (phi_w, e * phi_theta);
+            if along * twist >= 0.0 {
+                return peak;
+            }
+            let bound = (along + twist).abs() + 4.0 * f64::EPSILON * (along.abs() + twist.abs());
+            for (block, &block_max) in a.chunks(metrics::BLOCK).zip(&blocks) {
+                if block_max * bound >= peak {
+                    peak = block.iter().fold(peak, |p, &x| p.max(value(x, e)));
+                }
+            }
+            peak
+        })
+        .collect()
 }
 
 /// The state of the structure at the first node of the record.
@@ -227,6 +296,10 @@ pub struct Input<'a> {
     pub modes: &'a [Mode],
     pub analysis: &'a Analysis,
     pub footfalls: &'a [Footfall],
+    /// Ctrl-C: once set, the solve stops within a chunk of its work (a few dozen footfalls of
+    /// the modal forces, one mode's oscillator, one point's metrics) with
+    /// [`SolveError::Cancelled`] and no result.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 /// Runs the methods of `analysis` for the footfalls on `grid` (which the histories keep),
@@ -246,6 +319,7 @@ pub fn analyse(
         modes,
         analysis,
         footfalls,
+        cancel: None,
     };
     analyse_from(input, grid, arm)
 }
@@ -262,33 +336,43 @@ pub fn analyse_from(
         modes,
         analysis,
         footfalls,
+        cancel,
     } = input;
     let runs = |m: Method| analysis.methods.contains(&m);
     let which = Frameworks {
         bending: runs(Method::Bending) || runs(Method::Factors),
         coupled: runs(Method::Coupled),
     };
-    let mut forces = modal_forces(deck, modes, footfalls, &grid, which);
+    let mut forces = modal_forces(deck, modes, footfalls, &grid, which, cancel)?;
     start.shift(&mut forces);
-    let (bending, coupled) = integrate_modes(modes, &grid, forces)?;
-    Ok(analyse_responses(
-        deck, modes, analysis, grid, bending, coupled, arm,
-    ))
+    let (bending, coupled) = integrate_modes(modes, &grid, forces, cancel)?;
+    let responses = Responses { bending, coupled };
+    analyse_responses(deck, modes, analysis, grid, responses, arm, cancel)
+}
+
+/// Modal responses per mode in the two frameworks, `None` where a framework did not run or
+/// cannot see the mode (see [`analyse_responses`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Responses {
+    pub bending: Vec<Option<ModalResponse>>,
+    pub coupled: Vec<Option<ModalResponse>>,
 }
 
 /// The methods of `analysis` at its response points, from modal responses already integrated
 /// on `grid` (which the histories keep): `bending[j]` and `coupled[j]` per mode, `None` where
 /// a framework did not run or cannot see the mode. [`analyse_from`] integrates them with the
 /// modal oscillators; [`crate::solve::attached`] with oscillators attached to the deck.
+/// `cancel` is looked at before each method's metrics at each section.
 pub fn analyse_responses(
     deck: &Deck,
     modes: &[Mode],
     analysis: &Analysis,
     grid: TimeGrid,
-    bending: Vec<Option<ModalResponse>>,
-    coupled: Vec<Option<ModalResponse>>,
+    responses: Responses,
     arm: impl Fn(usize) -> f64,
-) -> Solved {
+    cancel: Option<&AtomicBool>,
+) -> Result<Solved, SolveError> {
+    let Responses { bending, coupled } = responses;
     let runs = |m: Method| analysis.methods.contains(&m);
     let mut metrics = ModalMetrics::new(modes.len());
     let mut factors = Vec::new();
@@ -310,6 +394,7 @@ pub fn analyse_responses(
             .methods
             .iter()
             .map(|&method| {
+                check_cancel(cancel)?;
                 let (excluded, weights) =
                     method_weights(method, modes, response, &section_factors, &bending);
                 let histories = if method == Method::Coupled {
@@ -322,15 +407,15 @@ pub fn analyse_responses(
                     (!undefined).then(|| metrics.of(&grid.times, method, histories, w))
                 });
                 point_weights.push(weights);
-                MethodResult {
+                Ok(MethodResult {
                     method,
                     response: r,
                     section: z,
                     excluded,
                     points,
-                }
+                })
             })
-            .collect();
+            .collect::<Result<_, SolveError>>()?;
         compare_factors_with_coupled(&mut section_results, |m| *m);
         results.extend(section_results);
         if runs(Method::Factors) {
@@ -341,7 +426,7 @@ pub fn analyse_responses(
     let keep = |responses: Vec<Option<ModalResponse>>| {
         responses.into_iter().map(|r| r.map(|r| r.a)).collect()
     };
-    Solved {
+    Ok(Solved {
         analysed: Analysed {
             max_step: grid.max_step(),
             factors,
@@ -353,7 +438,7 @@ pub fn analyse_responses(
             coupled: keep(coupled),
         },
         weights: point_weights,
-    }
+    })
 }
 
 /// The modes a method leaves out at a response section, and each point's weights on the
@@ -478,16 +563,18 @@ pub fn compare_factors_with_coupled<V>(
 }
 
 /// Modal responses per mode: (bending, coupled), each `None` where its force is. A mode's two
-/// forces go through its oscillator together.
-type Responses = Vec<Option<ModalResponse>>;
+/// forces go through its oscillator together; `cancel` is looked at before each mode.
+type PerMode = Vec<Option<ModalResponse>>;
 fn integrate_modes(
     modes: &[Mode],
     grid: &TimeGrid,
     forces: ModalForces,
-) -> Result<(Responses, Responses), SolveError> {
+    cancel: Option<&AtomicBool>,
+) -> Result<(PerMode, PerMode), SolveError> {
     let mut cache = StepCache::default();
     let (mut bending, mut coupled) = (Vec::new(), Vec::new());
     for ((mode, b), c) in modes.iter().zip(forces.bending).zip(forces.coupled) {
+        check_cancel(cancel)?;
         let osc = Oscillator {
             omega: mode.omega(),
             damping: mode.damping,
@@ -689,5 +776,44 @@ impl ModalMetrics {
                 .metrics(times)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A decaying beat of two frequencies, as a modal acceleration history looks, with a
+    /// rounding-level wobble so that neighbouring samples are not in simple ratios.
+    fn history(n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                let t = k as f64 * 0.005;
+                let beat = (21.2 * t).sin() + 0.3 * (19.7 * t + 0.4).sin();
+                beat * (-0.02 * t).exp() * (1.0 + 1e-3 * (k as f64 * 0.618).fract())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_one_mode_profile_has_the_bits_of_the_pass_over_every_node() {
+        let a = history(13_000);
+        let (phi_w, phi_theta) = (0.83, -0.41);
+        // Across a section, through the torsional node e = φ_w / −φ_θ where the two terms
+        // cancel, and at it exactly.
+        let mut es: Vec<f64> = (0..=40).map(|i| -1.81 + 4.0 * i as f64 / 40.0).collect();
+        es.extend([phi_w / -phi_theta, 2.02439, 2.0244, 0.0]);
+        let w: Vec<f64> = a.iter().map(|x| 0.0 + phi_w * x).collect();
+        let theta: Vec<f64> = a.iter().map(|x| 0.0 + phi_theta * x).collect();
+        let full = summed_profile(&w, &theta, &es);
+        let one = single_mode_profile(&a, (phi_w, phi_theta), &es);
+        for ((e, f), o) in es.iter().zip(&full).zip(&one) {
+            assert_eq!(f.to_bits(), o.to_bits(), "e = {e}: {f} vs {o}");
+        }
+        // At the node the peak is the rounding of two cancelling terms, far below the others.
+        assert!(one[41] < 1e-14 * one[0], "{}", one[41]);
+        // The bending peak: the largest |φ_w a| is φ_w times the largest |a|.
+        let bending = w.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        assert_eq!(bending, (phi_w * metrics::max_abs(&a)).abs());
     }
 }

@@ -17,7 +17,7 @@ const REFINE_BAND: f64 = 0.05;
 
 /// Nodes per block in the scans below: a block's largest sample decides whether it is looked
 /// at closely.
-const BLOCK: usize = 256;
+pub(crate) const BLOCK: usize = 256;
 
 /// max |x(t)| of a history known at the nodes `times` with its exact one-sided derivatives:
 /// `slope_after(n)` just after node n and `slope_before(n)` just before node n + 1 (both for
@@ -79,7 +79,7 @@ fn refined_peak(
 }
 
 /// max |x_k|, with independent lanes so that it vectorises.
-fn max_abs(x: &[f64]) -> f64 {
+pub(crate) fn max_abs(x: &[f64]) -> f64 {
     let mut lanes = [0.0f64; 8];
     let mut chunks = x.chunks_exact(8);
     for c in &mut chunks {

@@ -67,6 +67,15 @@ pub enum SolveError {
     Cancelled,
 }
 
+/// [`SolveError::Cancelled`] once `cancel` is set: what the solvers' loops look at between
+/// chunks of their work.
+pub(crate) fn check_cancel(cancel: Option<&AtomicBool>) -> Result<(), SolveError> {
+    match cancel {
+        Some(flag) if flag.load(Ordering::Relaxed) => Err(SolveError::Cancelled),
+        _ => Ok(()),
+    }
+}
+
 /// What one job produced: a walker's result, or one realisation of a crowd.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -448,11 +457,18 @@ fn walker_response(
         let human = attached::human::WalkingHuman::from(interaction);
         (attachments.moving).push(attached::Moving::walker(deck, walker, &job.path, human));
     }
+    let without = TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, step);
+    // Only bodies leaving the deck add nodes to the grid with the attachments.
+    let with = if attachments.moving.is_empty() {
+        without.clone()
+    } else {
+        attachments.walker_grid(&walk.footfalls, walk.duration, step)
+    };
     let excitation = attached::jobs::Excitation {
         start: frameworks::Start::Rest,
         footfalls: &walk.footfalls,
-        with: attachments.walker_grid(&walk.footfalls, walk.duration, step),
-        without: TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, step),
+        with,
+        without,
         cancel,
     };
     let (solved, attached) =

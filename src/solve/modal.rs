@@ -7,10 +7,17 @@
 //! for R_j, d_i being its moment arm about G. The work is footfall by footfall over the nodes
 //! of its contact only, so it costs O(footfalls × contact nodes), never O(footfalls × nodes).
 
+use std::sync::atomic::AtomicBool;
+
 use crate::model::{Deck, Mode};
 use crate::solve::grid::TimeGrid;
 use crate::solve::load::Footfall;
 use crate::solve::load::footfall::Gait;
+use crate::solve::{SolveError, check_cancel};
+
+/// Footfalls assembled between two looks at the cancel flag: a few milliseconds of work in
+/// a debug build even with many modes and a fine grid.
+const FOOTFALLS_PER_CHECK: usize = 64;
 
 /// The modal forces per unit modal mass at every node of a grid, one array per mode.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,14 +37,16 @@ pub struct Frameworks {
 }
 
 /// Assembles the modal forces of `footfalls` on `grid`. Footfalls may start before the grid
-/// (only the part of their contact inside it counts) and may come in any order.
+/// (only the part of their contact inside it counts) and may come in any order. `cancel`,
+/// looked at every [`FOOTFALLS_PER_CHECK`] footfalls, stops it with [`SolveError::Cancelled`].
 pub fn modal_forces(
     deck: &Deck,
     modes: &[Mode],
     footfalls: &[Footfall],
     grid: &TimeGrid,
     which: Frameworks,
-) -> ModalForces {
+    cancel: Option<&AtomicBool>,
+) -> Result<ModalForces, SolveError> {
     let nodes = grid.len();
     let mut bending: Vec<Option<Vec<f64>>> = modes
         .iter()
@@ -53,7 +62,10 @@ pub fn modal_forces(
         .collect();
 
     let mut sampler = Sampler::default();
-    for footfall in footfalls {
+    for (i, footfall) in footfalls.iter().enumerate() {
+        if i % FOOTFALLS_PER_CHECK == 0 {
+            check_cancel(cancel)?;
+        }
         let Some((first, samples)) = sampler.sample(footfall, grid) else {
             continue;
         };
@@ -69,7 +81,7 @@ pub fn modal_forces(
             }
         }
     }
-    ModalForces { bending, coupled }
+    Ok(ModalForces { bending, coupled })
 }
 
 /// `out[k] += scale · samples[k]`.
@@ -222,7 +234,8 @@ mod tests {
             bending: true,
             coupled: true,
         };
-        let forces = modal_forces(&deck, std::slice::from_ref(&mode), &footfalls, &grid, both);
+        let modes = std::slice::from_ref(&mode);
+        let forces = modal_forces(&deck, modes, &footfalls, &grid, both, None).unwrap();
         let (p, r) = (
             forces.bending[0].as_ref().unwrap(),
             forces.coupled[0].as_ref().unwrap(),
@@ -261,7 +274,7 @@ mod tests {
             bending: true,
             coupled: true,
         };
-        let forces = modal_forces(&deck, &[mode], &[footfall], &grid, both);
+        let forces = modal_forces(&deck, &[mode], &[footfall], &grid, both, None).unwrap();
         assert!(forces.bending[0].is_none());
         assert!(forces.coupled[0].as_ref().unwrap().iter().any(|&r| r > 0.0));
     }

@@ -803,3 +803,47 @@ fn the_peak_profile_across_the_section_matches_the_point_results() {
     let bending = metrics_of(result, Method::Bending, "G").peak_accel;
     below(profile.bending.unwrap(), bending, "bending");
 }
+
+#[test]
+fn a_set_cancel_flag_stops_the_structural_solve_at_once() {
+    // Issue 15: Ctrl-C inside a job's structural solve (the modal forces, the oscillators, the
+    // metrics), not only between jobs or inside a crowd simulation or an integration with
+    // bodies.
+    let (deck, mode) = span(0.12);
+    let w = walker(&deck, "w", 65.0, 1.34, Path::Offset(1.2));
+    let walk = walk(&deck, &w, &WalkPath::Offset(1.2));
+    let an = analysis(10, &POINTS, 0.005);
+    let modes = [mode];
+    let grid = grid::TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, 0.005);
+    let cancel = AtomicBool::new(true);
+    let input = frameworks::Input {
+        start: frameworks::Start::Rest,
+        deck: &deck,
+        modes: &modes,
+        analysis: &an,
+        footfalls: &walk.footfalls,
+        cancel: Some(&cancel),
+    };
+    let stopped = frameworks::analyse_from(input, grid.clone(), |_| 1.2);
+    assert!(matches!(stopped, Err(SolveError::Cancelled)), "{stopped:?}");
+    let attachments = attached::Attachments::default();
+    let stopped = attached::analyse(input, grid.clone(), |_| 1.2, &attachments);
+    assert!(matches!(stopped, Err(SolveError::Cancelled)), "{stopped:?}");
+    // The forces on their own.
+    let which = modal::Frameworks {
+        bending: true,
+        coupled: true,
+    };
+    let forces = modal::modal_forces(&deck, &modes, &walk.footfalls, &grid, which, Some(&cancel));
+    assert!(matches!(forces, Err(SolveError::Cancelled)));
+    // The whole walker job, as `fbs run` calls it.
+    let s = scenario(deck.clone(), modes.to_vec(), vec![w], an.clone());
+    let jobs = plan(&s);
+    let stopped = run_job_with(&s, &jobs[0], Some(&cancel));
+    assert!(matches!(stopped, Err(SolveError::Cancelled)), "{stopped:?}");
+    // A clear flag changes nothing.
+    cancel.store(false, Ordering::Relaxed);
+    let solved = frameworks::analyse_from(input, grid.clone(), |_| 1.2).unwrap();
+    let plain = frameworks::analyse(&deck, &modes, &an, &walk.footfalls, grid, |_| 1.2).unwrap();
+    assert_eq!(solved, plain);
+}

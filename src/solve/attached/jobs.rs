@@ -61,6 +61,7 @@ pub fn with_and_without(
         modes,
         analysis: &scenario.analysis,
         footfalls: excitation.footfalls,
+        cancel: excitation.cancel,
     };
     let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
     if !attachments.any() {
@@ -69,7 +70,7 @@ pub fn with_and_without(
     if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
         return Err(SolveError::Cancelled);
     }
-    let out = analyse(input, excitation.with, &arm, attachments, excitation.cancel)?;
+    let out = analyse(input, excitation.with, &arm, attachments)?;
     let mut result = AttachedResult {
         without: bare.analysed.results,
         factors_dropped: out.factors_dropped.map(String::from),

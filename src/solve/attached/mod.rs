@@ -90,8 +90,6 @@ pub mod tuning;
 #[cfg(test)]
 mod tests;
 
-use std::sync::atomic::AtomicBool;
-
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -245,13 +243,14 @@ pub struct AttachedAnalysis {
 /// Runs the methods of `input.analysis` for its footfalls on `grid` with `attachments` on the
 /// deck, the structure starting as `input.start` says (see the module documentation for how
 /// the walker and crowd jobs call it). With nothing of mass attached it is exactly
-/// [`frameworks::analyse_from`], bit for bit, factor method included.
+/// [`frameworks::analyse_from`], bit for bit, factor method included. `input.cancel`, looked
+/// at inside the modal forces, at every step of the integration and before each method's
+/// metrics, stops it with [`SolveError::Cancelled`].
 pub fn analyse(
     input: Input,
     grid: TimeGrid,
     arm: impl Fn(usize) -> f64,
     attachments: &Attachments,
-    cancel: Option<&AtomicBool>,
 ) -> Result<AttachedAnalysis, SolveError> {
     if !attachments.any() {
         return Ok(AttachedAnalysis {
@@ -267,6 +266,7 @@ pub fn analyse(
         modes,
         analysis,
         footfalls,
+        cancel,
     } = input;
     let mut analysis = analysis.clone();
     let factors_dropped = analysis
@@ -278,7 +278,7 @@ pub fn analyse(
         bending: analysis.methods.contains(&Method::Bending),
         coupled: analysis.methods.contains(&Method::Coupled),
     };
-    let mut forces = modal_forces(deck, modes, footfalls, &grid, which);
+    let mut forces = modal_forces(deck, modes, footfalls, &grid, which, cancel)?;
     start.shift(&mut forces);
     let run = |framework: Framework, forces: Vec<Option<Vec<f64>>>, asked: bool| {
         if !asked {
@@ -291,8 +291,11 @@ pub fn analyse(
     };
     let (bending, bending_osc) = run(Framework::Bending, forces.bending, which.bending)?;
     let (coupled, coupled_osc) = run(Framework::Coupled, forces.coupled, which.coupled)?;
+    let responses = frameworks::Responses { bending, coupled };
     Ok(AttachedAnalysis {
-        solved: frameworks::analyse_responses(deck, modes, &analysis, grid, bending, coupled, arm),
+        solved: frameworks::analyse_responses(
+            deck, modes, &analysis, grid, responses, arm, cancel,
+        )?,
         factors_dropped,
         bending: bending_osc,
         coupled: coupled_osc,

@@ -770,18 +770,12 @@ impl Crossing {
             modes: &self.modes,
             analysis: &self.analysis,
             footfalls: &self.walk.footfalls,
+            cancel: None,
         }
     }
 
     fn analyse(&self, attachments: &Attachments) -> AttachedAnalysis {
-        super::analyse(
-            self.input(),
-            self.grid(attachments),
-            |_| 2.2,
-            attachments,
-            None,
-        )
-        .unwrap()
+        super::analyse(self.input(), self.grid(attachments), |_| 2.2, attachments).unwrap()
     }
 }
 

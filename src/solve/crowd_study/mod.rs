@@ -609,6 +609,7 @@ mod tests {
                 modes: &s.modes,
                 analysis: &s.analysis,
                 footfalls: &r.footfalls,
+                cancel: None,
             };
             let a = frameworks::analyse_from(input, grid, |_| 0.2).unwrap();
             (a.modal.times, a.modal.bending[0].clone().unwrap())
@@ -625,7 +626,9 @@ mod tests {
                 bending: true,
                 coupled: false,
             },
-        );
+            None,
+        )
+        .unwrap();
         let f0 = forces.bending[0].as_ref().unwrap()[0];
         assert!(f0 > 0.0);
         let (omega, xi) = (mode.omega(), mode.damping);
