@@ -131,7 +131,7 @@ impl Solved {
     /// coupled max_t |Σ_j (φ_w,j + φ_θ,j e) Q̈_j| (Eq. 16–17), bending max_t |Σ_j φ_w,j q̈_j|.
     /// Taken on the nodes, without the refinement between them, so up to (ωh)²/8 low: for plots.
     /// With one mode in a framework the peaks follow from that mode's history without a pass
-    /// per eccentricity, to the same bits (see [`single_mode_profile`]).
+    /// per eccentricity, to the same bits (see `single_mode_profile`).
     pub fn peak_profile(
         &self,
         modes: &[Mode],

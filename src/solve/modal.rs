@@ -38,7 +38,7 @@ pub struct Frameworks {
 
 /// Assembles the modal forces of `footfalls` on `grid`. Footfalls may start before the grid
 /// (only the part of their contact inside it counts) and may come in any order. `cancel`,
-/// looked at every [`FOOTFALLS_PER_CHECK`] footfalls, stops it with [`SolveError::Cancelled`].
+/// looked at every 64 footfalls, stops it with [`SolveError::Cancelled`].
 pub fn modal_forces(
     deck: &Deck,
     modes: &[Mode],
