@@ -48,10 +48,11 @@
 //! are stiff (k/m ≈ 1600 s⁻²). Taken explicitly they made a 50 ms step blow up within a second;
 //! taken implicitly they are stable at any step.
 //!
-//! **Neighbour search.** One pass over the cells around a pedestrian collects both its
-//! neighbours within the cutoff and the nearest pedestrian ahead in its lane. Only a pedestrian
-//! whose way is blocked by a slower one looks at the passing lanes, in a second pass over the
-//! cells beside that pedestrian.
+//! **Neighbour search.** One pass over the cells around a pedestrian collects its neighbours
+//! within the cutoff, the nearest pedestrian ahead in its lane, and everyone from a body behind
+//! to the end of the look-ahead who may be in a passing lane. The box is as wide as the passing
+//! lanes reach, so a pedestrian whose way is blocked by a slower one weighs the lanes from that
+//! short list, without a second search of the cells.
 
 use super::agents::Agents;
 use super::cells::CellList;
@@ -68,6 +69,8 @@ pub struct Sfm {
     side: Vec<i8>,
     /// The neighbours within the cutoff of the pedestrian being evaluated.
     near: Vec<Near>,
+    /// Who may be in its passing lanes.
+    passing: Vec<Passing>,
 }
 
 /// A pedestrian whose state turned non-finite (the NaN guard).
@@ -94,6 +97,7 @@ impl Sfm {
             vy: Vec::new(),
             side: Vec::new(),
             near: Vec::new(),
+            passing: Vec::new(),
         }
     }
 
@@ -112,9 +116,11 @@ impl Sfm {
         self.side.resize(n, 0);
         // Room for everyone as a neighbour, so that the search never checks for space.
         self.near.resize(n, Near::default());
+        self.passing.resize(n, Passing::default());
         let kernel = Kernel::new(&self.cells, agents, walls, params);
         for p in 0..n {
-            (self.vx[p], self.vy[p], self.side[p]) = kernel.velocity(p, &mut self.near);
+            (self.vx[p], self.vy[p], self.side[p]) =
+                kernel.velocity(p, &mut self.near, &mut self.passing);
         }
         let dt = params.dt;
         for (p, &i) in self.cells.order.iter().enumerate() {
@@ -171,6 +177,14 @@ struct Near {
     q: u32,
     dx: f64,
     dy: f64,
+}
+
+/// Someone from a body behind to the end of the look-ahead: its sorted position and how far
+/// ahead it is along the walking direction of the pedestrian being evaluated.
+#[derive(Debug, Clone, Copy, Default)]
+struct Passing {
+    q: u32,
+    ahead: f64,
 }
 
 /// One pedestrian's sums over its neighbours: the explicit acceleration and the contact
@@ -261,6 +275,9 @@ struct Kernel<'a> {
     /// Offsets of the near and far passing lanes from the slower pedestrian, m.
     near: f64,
     far: f64,
+    /// Lateral half-width of the neighbour search: the cutoff, or as far as a passing lane
+    /// reaches (one's lane, then the far lane and a body), whichever is more, m.
+    side: f64,
     tan_steer: f64,
     /// exp(−WALL_REACH), the edge repulsion's shift.
     wall_shift: f64,
@@ -287,6 +304,7 @@ impl<'a> Kernel<'a> {
             lane,
             near: lane + LANE_MARGIN,
             far: lane + LANE_MARGIN + two_r,
+            side: p.cutoff.max(lane + (lane + LANE_MARGIN + two_r) + two_r),
             tan_steer: p.max_steer.tan(),
             wall_shift: (-WALL_REACH).exp(),
         }
@@ -310,7 +328,9 @@ impl<'a> Kernel<'a> {
     /// (I − Δt J_v − Δt² J_x) v⁺ = v + Δt (a − J_v v) + Δt² Σ_j K_j v_j,
     /// where a is the explicit acceleration. Alone on the deck this is the implicit Euler step of
     /// the relaxation, v⁺ = (v + Δt v⁰ u/τ)/(1 + Δt/τ).
-    fn velocity(&self, p: usize, near: &mut [Near]) -> (f64, f64, i8) {
+    ///
+    /// `near` and `passing` are scratch with room for everyone.
+    fn velocity(&self, p: usize, near: &mut [Near], passing: &mut [Passing]) -> (f64, f64, i8) {
         let g = self.cells;
         let prm = self.p;
         let i = g.order[p] as usize;
@@ -330,9 +350,11 @@ impl<'a> Kernel<'a> {
             kappa_m,
             ..Accum::default()
         };
-        // One branch-free pass: the neighbours within the cutoff go to `near` and the nearest
-        // pedestrian ahead in one's lane (within the look-ahead) is kept.
+        // One branch-free pass: the neighbours within the cutoff go to `near`, the nearest
+        // pedestrian ahead in one's lane (within the look-ahead) is kept, and who may be in a
+        // passing lane goes to `passing`.
         let mut m = 0;
+        let mut a = 0;
         let (mut lead, mut lead_ahead) = (usize::MAX, self.look);
         let reach = prm.cutoff;
         let (back, front) = if sigma > 0.0 {
@@ -340,7 +362,7 @@ impl<'a> Kernel<'a> {
         } else {
             (reach.max(self.look), reach)
         };
-        for run in g.cover(xi, yi, back, front, reach.max(self.lane)) {
+        for run in g.cover(xi, yi, back, front, self.side) {
             let first = run.start;
             for (k, (&xq, &yq)) in g.x[run.clone()].iter().zip(&g.y[run]).enumerate() {
                 let q = first + k;
@@ -356,6 +378,8 @@ impl<'a> Kernel<'a> {
                     dy,
                 };
                 m += ((dx * dx + dy * dy < self.rc2) & (q != p)) as usize;
+                passing[a] = Passing { q: q as u32, ahead };
+                a += ((ahead >= -self.two_r) & (ahead <= self.look) & (q != p)) as usize;
             }
         }
         acc.interact(self, sigma, vxi, vyi, &near[..m]);
@@ -385,7 +409,7 @@ impl<'a> Kernel<'a> {
         let (ux, uy, side) = if lead == usize::MAX {
             (sigma, 0.0, 0)
         } else {
-            self.overtake(p, i, v0, lead, lead_ahead, &w)
+            self.overtake(p, i, v0, (lead, lead_ahead), &w, &passing[..a])
         };
         let Accum {
             fx,
@@ -419,15 +443,16 @@ impl<'a> Kernel<'a> {
 
     /// The desired velocity per unit desired speed, and the overtaking side, of pedestrian
     /// `i` (sorted position `p`) whose nearest pedestrian ahead in its lane is `j`, `ahead`
-    /// metres ahead.
+    /// metres ahead; `passing` holds everyone from a body behind to the end of the look-ahead
+    /// within the reach of the passing lanes.
     fn overtake(
         &self,
         p: usize,
         i: usize,
         v0: f64,
-        j: usize,
-        ahead: f64,
+        (j, ahead): (usize, f64),
         w: &WallsAt,
+        passing: &[Passing],
     ) -> (f64, f64, i8) {
         let g = self.cells;
         let prm = self.p;
@@ -437,7 +462,7 @@ impl<'a> Kernel<'a> {
         if u_lead >= v0 - prm.pass_margin {
             return (sigma, 0.0, memory);
         }
-        let (xi, yi) = (g.x[p], g.y[p]);
+        let yi = g.y[p];
         let two_r = self.two_r;
         // Passing lanes: beside the slower pedestrian towards A and C, then one body further
         // out; each allows the speed of its slowest pedestrian ahead, or one's own desired
@@ -454,29 +479,20 @@ impl<'a> Kernel<'a> {
         });
         // Who is in a lane, from a body behind to the end of the look-ahead: the slowest
         // speed along one's walking direction ahead, −∞ (closed) for someone alongside.
-        let (back, front) = if sigma > 0.0 {
-            (two_r, self.look)
-        } else {
-            (self.look, two_r)
-        };
-        for run in g.cover(xi, yj, back, front, self.far + two_r) {
-            for q in run {
-                let ahead = sigma * self.dx(xi, g.x[q]);
-                let counts = (ahead >= -two_r) & (ahead <= self.look) & (q != p);
-                let u = if ahead <= two_r {
-                    f64::NEG_INFINITY
+        for &Passing { q, ahead } in passing {
+            let q = q as usize;
+            let u = if ahead <= two_r {
+                f64::NEG_INFINITY
+            } else {
+                sigma * g.vx[q]
+            };
+            let yq = g.y[q];
+            for (s, y) in speed.iter_mut().zip(lanes) {
+                *s = if ((yq - y).abs() < two_r) & (u < *s) {
+                    u
                 } else {
-                    sigma * g.vx[q]
+                    *s
                 };
-                let u = if counts { u } else { f64::INFINITY };
-                let yq = g.y[q];
-                for (s, y) in speed.iter_mut().zip(lanes) {
-                    *s = if (yq - y).abs() < two_r && u < *s {
-                        u
-                    } else {
-                        *s
-                    };
-                }
             }
         }
         // A far lane is reached through the near one on its side: no one may be alongside there.

@@ -111,22 +111,78 @@ impl Gait {
     /// Eq. (4) at evenly spaced instants: `out[m]` = P_i(`tau0` + m·`h`) for one walker of
     /// weight `weight`, with instants outside the contact 0 ≤ τ ≤ T_c giving 0.
     ///
-    /// The phase πτ/T_c advances by a fixed rotation per sample, so only two `sin_cos` calls
-    /// are made per call; the harmonics follow by Clenshaw's recurrence.
+    /// Each harmonic G_p DLF_k sin(kθ), θ = πτ/T_c, advances by the same angle kπh/T_c per
+    /// sample, so it follows the three-term recurrence x_{m+1} = 2 cos(kπh/T_c) x_m − x_{m−1}
+    /// (two flops per harmonic and sample). Only the first two instants of the contact are
+    /// evaluated directly, with two `sin_cos` calls. The recurrence's rounding error grows at
+    /// most linearly with the samples, like samples · ε / sin(πh/T_c): about 1e-12 G_p at the
+    /// solver's steps of a few milliseconds, 2e-11 G_p at 1 ms (tested).
     pub fn sample(&self, weight: f64, tau0: f64, h: f64, out: &mut [f64]) {
-        let scale = std::f64::consts::PI / self.contact;
-        let (mut s, mut c) = (scale * tau0).sin_cos();
-        let (sd, cd) = (scale * h).sin_cos();
-        // Instants within a rounding error of heel strike or toe-off are the force's zeros.
+        // Instants within a rounding error of heel strike or toe-off are the force's zeros;
+        // τ grows with m, so the instants in contact are one run.
         let eps = 1e-9 * self.contact;
-        for (m, out) in out.iter_mut().enumerate() {
-            let tau = tau0 + m as f64 * h;
-            *out = if tau <= eps || tau >= self.contact - eps {
-                0.0
-            } else {
-                weight * self.harmonic_sum(s, c)
-            };
-            (s, c) = (s * cd + c * sd, c * cd - s * sd);
+        let tau = |m: usize| tau0 + m as f64 * h;
+        let inside = |m: usize| tau(m) > eps && tau(m) < self.contact - eps;
+        let first = (0..out.len()).find(|&m| inside(m)).unwrap_or(out.len());
+        let end = (first..out.len())
+            .rev()
+            .find(|&m| inside(m))
+            .map_or(first, |m| m + 1);
+        out[..first].fill(0.0);
+        out[end..].fill(0.0);
+        let contact = &mut out[first..end];
+        if contact.is_empty() {
+            return;
+        }
+        let scale = std::f64::consts::PI / self.contact;
+        // G_p DLF_k sin(kθ) for k = 1 … 5, in pairs (k = 1, 2), (3, 4), (5, −) so that the
+        // recurrence runs two harmonics per vector operation.
+        let harmonics = |theta: f64| {
+            let (s, c) = theta.sin_cos();
+            let mut sines = [s, 2.0 * s * c, 0.0, 0.0, 0.0];
+            for k in 2..5 {
+                sines[k] = 2.0 * c * sines[k - 1] - sines[k - 2];
+            }
+            let d = &self.dlf.values;
+            let x = |k: usize| if k < 5 { weight * d[k] * sines[k] } else { 0.0 };
+            [[x(0), x(1)], [x(2), x(3)], [x(4), x(5)]]
+        };
+        let first_tau = tau(first);
+        let mut x_prev = harmonics(scale * (first_tau - h));
+        let mut x = harmonics(scale * first_tau);
+        // 2 cos(kπh/T_c), by rotating through the multiples of the step angle.
+        let (sd, cd) = (scale * h).sin_cos();
+        let mut twice_cos = [0.0; 6];
+        let (mut sk, mut ck) = (sd, cd);
+        for c in &mut twice_cos {
+            *c = 2.0 * ck;
+            (sk, ck) = (sk * cd + ck * sd, ck * cd - sk * sd);
+        }
+        let step = [
+            [twice_cos[0], twice_cos[1]],
+            [twice_cos[2], twice_cos[3]],
+            [twice_cos[4], 0.0],
+        ];
+        let sum = |x: &[[f64; 2]; 3]| {
+            let lanes: [f64; 2] = std::array::from_fn(|l| x[0][l] + x[1][l] + x[2][l]);
+            lanes[0] + lanes[1]
+        };
+        // x_{m+1} = 2 cos(kπh/T_c) x_m − x_{m−1}, two samples per turn so that the two states
+        // trade places instead of being copied.
+        let advance = |x: &[[f64; 2]; 3], prev: &mut [[f64; 2]; 3]| {
+            for ((p, x), c) in prev.iter_mut().zip(x).zip(&step) {
+                *p = [c[0] * x[0] - p[0], c[1] * x[1] - p[1]];
+            }
+        };
+        let mut pairs = contact.chunks_exact_mut(2);
+        for pair in &mut pairs {
+            pair[0] = sum(&x);
+            advance(&x, &mut x_prev);
+            pair[1] = sum(&x_prev);
+            advance(&x_prev, &mut x);
+        }
+        if let [last] = pairs.into_remainder() {
+            *last = sum(&x);
         }
     }
 
@@ -208,15 +264,42 @@ mod tests {
     }
 
     #[test]
-    fn sampling_by_rotation_matches_direct_evaluation() {
+    fn sampling_by_recurrence_matches_direct_evaluation() {
         let g = Gait::new(2.1);
         let mut out = vec![0.0; 200];
         let (tau0, h) = (-0.0123, 0.004);
         g.sample(700.0, tau0, h, &mut out);
         for (m, &p) in out.iter().enumerate() {
             let direct = g.force(700.0, tau0 + m as f64 * h);
-            assert!((p - direct).abs() < 1e-9, "m = {m}: {p} vs {direct}");
+            assert!(
+                (p - direct).abs() < 1e-12 * 700.0,
+                "m = {m}: {p} vs {direct}"
+            );
         }
         assert!(out.iter().any(|&p| p > 700.0));
+        // Before the heel strike and after toe-off: exact zeros.
+        assert_eq!(out[0], 0.0);
+        assert_eq!(out[199], 0.0);
+    }
+
+    #[test]
+    fn the_recurrences_rounding_error_stays_below_its_bound_at_fine_steps() {
+        // Error ~ samples · ε / sin(πh/T_c): largest for slow pacing (long contact) and short
+        // steps. At 1 ms, 1.6 Hz (822 samples): below 2e-11 G_p; at 5 ms below 1e-12 G_p.
+        for (h, bound) in [(0.001, 2e-11), (0.005, 1e-12)] {
+            for pacing in [1.6, 1.91, 2.3, 2.36] {
+                let g = Gait::new(pacing);
+                let n = (g.contact / h) as usize + 3;
+                let mut out = vec![0.0; n];
+                let tau0 = -0.3 * h;
+                g.sample(1.0, tau0, h, &mut out);
+                let worst = out
+                    .iter()
+                    .enumerate()
+                    .map(|(m, &p)| (p - g.force(1.0, tau0 + m as f64 * h)).abs())
+                    .fold(0.0, f64::max);
+                assert!(worst < bound, "{pacing} Hz, h = {h}: {worst:e}");
+            }
+        }
     }
 }
