@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::{AreaLoad, Context, Framework, LoadLine, Mass};
+use super::{AreaLoad, Context, Curve, Framework, LoadLine, Mass};
 use crate::model::{PEDESTRIAN_MASS, TrafficClass};
 
 /// Vertical force amplitude of one pedestrian, N (HIVOSS Table 4-7 via S2).
@@ -137,6 +137,11 @@ pub(crate) fn lines(cx: &Context, traffic: TrafficClass) -> (Inputs, Vec<LoadLin
                 load_amplitude: FORCE * n_prime * psi,
                 added_modal_mass_kg: dm,
                 coupled_mass_kg: coupled_mass(mass),
+                added_per_area: match mass {
+                    Mass::Empty => 0.0,
+                    Mass::Loaded => added_per_area,
+                },
+                curve: Curve::Hivoss,
             }));
         }
     }

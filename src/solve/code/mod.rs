@@ -21,6 +21,7 @@
 //! hypotheses, load cases (and walking lines) that the guide requires; modes are not
 //! superposed.
 
+mod damped;
 pub mod field;
 pub mod harmonic;
 pub mod hivoss;
@@ -33,6 +34,7 @@ use serde::Serialize;
 use crate::model::{CodeCase, CodeModel, Deck, Group, LoadCase, Method, Mode, Response, Scenario};
 use crate::plan::WalkPath;
 use crate::solve::SolveError;
+use crate::solve::attached::{Fixed, jobs};
 use crate::solve::frameworks::NODE_FRACTION;
 use crate::solve::results::{Factor, Undefined};
 use field::{FieldIntegrals, Walkway};
@@ -55,8 +57,17 @@ pub struct Sheet {
     pub inputs: Inputs,
     /// One line per mode, framework, mass hypothesis, load case and walking line.
     pub lines: Vec<LoadLine>,
-    /// The largest required value per method and response section, point by point.
+    /// The largest required value per method and response section, point by point; with
+    /// dampers on the deck, the structure's with them ([`damped`]).
     pub governing: Vec<Governing>,
+    /// With dampers on the deck: the governing values of the guide's sheet on the bare
+    /// structure, for the comparison.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<Governing>>,
+    /// With dampers on the deck, why this case's values are the bare structure's (UK NA
+    /// walkers and joggers).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dampers_not_applied: Option<&'static str>,
     /// The guide's frequency coefficient against frequency, for the report's chart: Sétra's
     /// ψ of Figs 2.3 and 2.4, HIVOSS's ψ, UK NA's k(f) of Fig. NA.8.
     pub curves: Vec<Curve>,
@@ -104,6 +115,36 @@ impl Curve {
             Curve::Hivoss => hivoss::psi(f),
             Curve::Ukna(group) => ukna::k(group, f),
         }
+    }
+
+    /// The band around `f` in which the coefficient is positive, Hz: the pacing band in which
+    /// the guide loads at all (see [`damped`]); `(f, f)` where it is not positive at `f`.
+    pub fn band(self, f: f64) -> (f64, f64) {
+        const STEP: f64 = 0.005;
+        const DOMAIN: (f64, f64) = (0.0, 10.0);
+        if self.at(f) <= 0.0 {
+            return (f, f);
+        }
+        let edge = |direction: f64| {
+            let mut inside = f;
+            loop {
+                let next = inside + direction * STEP;
+                if next <= DOMAIN.0 || next >= DOMAIN.1 || self.at(next) <= 0.0 {
+                    let mut outside = next.clamp(DOMAIN.0, DOMAIN.1);
+                    for _ in 0..60 {
+                        let middle = 0.5 * (inside + outside);
+                        if self.at(middle) > 0.0 {
+                            inside = middle;
+                        } else {
+                            outside = middle;
+                        }
+                    }
+                    return inside;
+                }
+                inside = next;
+            }
+        };
+        (edge(-1.0), edge(1.0))
     }
 }
 
@@ -204,8 +245,32 @@ pub struct LoadLine {
     /// ([`harmonic`]).
     pub modal_accel: f64,
     /// The methods this framework gives (bending: bending and factors; coupled: coupled), per
-    /// response section.
+    /// response section; with dampers on the deck, the structure's with them, each point at
+    /// its worst forcing frequency in `forcing_band_hz` ([`damped`]).
     pub results: Vec<MethodResult>,
+    /// With dampers on the deck: the guide's values on the bare structure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<MethodResult>>,
+    /// With dampers on the deck: the band of forcing frequencies searched, Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forcing_band_hz: Option<[f64; 2]>,
+    /// With dampers on the deck: each damper's largest stroke and force under the line's load.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dampers: Vec<DamperLoad>,
+}
+
+/// A damper's largest stroke and force under a line's load in its framework, each at its own
+/// worst forcing frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DamperLoad {
+    /// Index into `Scenario::dampers`.
+    pub damper: usize,
+    /// Stroke amplitude (relative displacement), m.
+    pub stroke_m: f64,
+    pub stroke_frequency_hz: f64,
+    /// Force amplitude on the deck, N.
+    pub force_n: f64,
+    pub force_frequency_hz: f64,
 }
 
 /// The coefficients a guide applies in a line.
@@ -250,6 +315,9 @@ pub struct PointAccel {
     pub alpha_pos: Option<Factor>,
     /// Peak acceleration, m/s².
     pub peak_accel: Accel,
+    /// With dampers on the deck: the forcing frequency at which this peak occurs, Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forcing_hz: Option<f64>,
 }
 
 /// An acceleration, or why the method has none.
@@ -329,6 +397,8 @@ pub(crate) struct Context<'a> {
     pub centreline: Vec<f64>,
     /// Per mode: bending, coupled (see [`Context::field`]).
     modes: Vec<[ModeField; 2]>,
+    /// The scenario's dampers of mass, fixed to the deck.
+    pub dampers: Vec<Fixed>,
 }
 
 /// One mode in one framework.
@@ -360,12 +430,15 @@ impl<'a> Context<'a> {
                 ]
             })
             .collect();
+        let mut dampers = jobs::dampers(scenario);
+        dampers.retain(|d| d.oscillator.mass > 0.0);
         Context {
             scenario,
             area: walkway.area(deck),
             centreline: walkway.centreline(),
             walkway,
             modes,
+            dampers,
         }
     }
 
@@ -422,6 +495,13 @@ impl<'a> Context<'a> {
                 }),
             });
         }
+        let damped = !self.dampers.is_empty();
+        let moving = matches!(code.model, CodeModel::UknaGroup { .. });
+        let without = (damped && !moving).then(|| {
+            governing(self.scenario, &lines, |l| {
+                l.without.as_deref().unwrap_or(&l.results)
+            })
+        });
         Ok(Sheet {
             case,
             name: code.name.clone(),
@@ -429,12 +509,21 @@ impl<'a> Context<'a> {
             class: code.model.class(),
             load_model: load_model(&code.model, &inputs),
             inputs,
-            governing: governing(self.scenario, &lines),
+            governing: governing(self.scenario, &lines, |l| &l.results),
+            without,
+            dampers_not_applied: (damped && moving).then_some(MOVING_FORCE_WITHOUT_DAMPERS),
             curves: curves(&code.model),
             lines,
         })
     }
 }
+
+/// Why a UK NA walkers or joggers case is computed on the bare structure when dampers are on
+/// the deck.
+pub const MOVING_FORCE_WITHOUT_DAMPERS: &str = "NA.2.44.4's group is a force moving across \
+     the span, a transient integrated in time on each bare mode (γ reduces it for that \
+     transient); fbs integrates it exactly for one mode, not yet for the modes and dampers \
+     together, so these values are the bare structure's";
 
 /// The load model of a case in words, citing the clause its formula comes from.
 fn load_model(model: &CodeModel, inputs: &Inputs) -> String {
@@ -506,6 +595,12 @@ pub(crate) struct AreaLoad {
     pub added_modal_mass_kg: f64,
     /// M*_h of the same hypothesis, kg (for the factors method).
     pub coupled_mass_kg: f64,
+    /// The pedestrians' mass per walkway area of the hypothesis, kg/m² (0 on the empty
+    /// deck): ΔM = this × ∫∫φ² dA, for every mode of the structure with dampers.
+    pub added_per_area: f64,
+    /// The guide's coefficient of the load case, whose positive band around the line's
+    /// frequency is the forcing band with dampers.
+    pub curve: Curve,
 }
 
 /// The frequency of a mode with ΔM added to M, Hz (Rayleigh quotient, shape unchanged); the
@@ -552,8 +647,89 @@ impl Context<'_> {
             added_modal_mass_kg: load.added_modal_mass_kg,
             modal_accel: steady_state(modal_force, damping, modal_mass),
             results: Vec::new(),
+            without: None,
+            forcing_band_hz: None,
+            dampers: Vec::new(),
         };
-        self.finish(line, load.coupled_mass_kg, |z| self.centreline[z])
+        let line = self.finish(line, load.coupled_mass_kg, |z| self.centreline[z]);
+        if self.dampers.is_empty() {
+            line
+        } else {
+            self.damp(line, &load)
+        }
+    }
+
+    /// The line with the dampers on the deck ([`damped`]): its results become the
+    /// structure's with them, each point at its worst forcing frequency of the band, the
+    /// guide's values move to `without`, and the factors method is undefined.
+    fn damp(&self, mut line: LoadLine, load: &AreaLoad) -> LoadLine {
+        let structure =
+            damped::Structure::new(self, load.framework, load.added_per_area, &self.dampers);
+        let band = load.curve.band(load.frequency_hz);
+        let shape = |e: f64, z: usize| -> Vec<f64> {
+            (self.scenario.modes.iter())
+                .map(|m| match load.framework {
+                    Framework::Bending => m.phi_w[z],
+                    Framework::Coupled => m.phi_w[z] + e * m.phi_theta[z],
+                })
+                .collect()
+        };
+        let peaks = |outputs: &[damped::Output]| {
+            if line.modal_force == 0.0 {
+                let none = damped::Peak {
+                    value: 0.0,
+                    frequency_hz: load.frequency_hz,
+                };
+                vec![none; outputs.len()]
+            } else {
+                structure.peaks(load.mode, band, load.frequency_hz, outputs)
+            }
+        };
+        let bare = line.results.clone();
+        for result in &mut line.results {
+            if result.method == Method::Factors {
+                result.alpha_tors = None;
+                result.arm = None;
+                for p in &mut result.points {
+                    p.alpha_pos = None;
+                    p.peak_accel = Accel::Undefined {
+                        undefined: Undefined::Attached,
+                    };
+                }
+                continue;
+            }
+            let outputs: Vec<damped::Output> = (result.points.iter())
+                .map(|p| damped::Output::Point(shape(p.e, result.section)))
+                .collect();
+            for (p, peak) in result.points.iter_mut().zip(peaks(&outputs)) {
+                p.peak_accel = Accel::Value(line.modal_force * peak.value);
+                p.forcing_hz = Some(peak.frequency_hz);
+            }
+        }
+        let outputs: Vec<damped::Output> = (0..self.dampers.len())
+            .flat_map(|i| [damped::Output::Stroke(i), damped::Output::Force(i)])
+            .collect();
+        let found = peaks(&outputs);
+        line.dampers = (found.chunks(2).enumerate())
+            .map(|(i, pair)| DamperLoad {
+                damper: self.damper_index(i),
+                stroke_m: line.modal_force * pair[0].value,
+                stroke_frequency_hz: pair[0].frequency_hz,
+                force_n: line.modal_force * pair[1].value,
+                force_frequency_hz: pair[1].frequency_hz,
+            })
+            .collect();
+        line.without = Some(bare);
+        line.forcing_band_hz = Some([band.0.min(load.frequency_hz), band.1.max(load.frequency_hz)]);
+        line
+    }
+
+    /// The index in `Scenario::dampers` of the `i`-th damper of mass.
+    fn damper_index(&self, i: usize) -> usize {
+        let name = &self.dampers[i].name;
+        (self.scenario.dampers.iter())
+            .position(|d| &d.name == name)
+            .unwrap_or(i)
     }
 
     /// Completes a line with its methods at every response section; `arm(section)` is d of
@@ -617,6 +793,7 @@ fn method_result(
         ordinate,
         alpha_pos,
         peak_accel,
+        forcing_hz: None,
     };
     match method {
         Method::Bending | Method::Coupled => MethodResult {
@@ -687,8 +864,12 @@ fn method_result(
     }
 }
 
-/// The largest required value per method, response and point.
-fn governing(scenario: &Scenario, lines: &[LoadLine]) -> Vec<Governing> {
+/// The largest required value per method, response and point, of the `results` of each line.
+fn governing<'l>(
+    scenario: &Scenario,
+    lines: &'l [LoadLine],
+    results: impl Fn(&'l LoadLine) -> &'l [MethodResult],
+) -> Vec<Governing> {
     let mut out = Vec::new();
     for (r, response) in scenario.analysis.responses.iter().enumerate() {
         for &method in &scenario.analysis.methods {
@@ -700,8 +881,7 @@ fn governing(scenario: &Scenario, lines: &[LoadLine]) -> Vec<Governing> {
                     let mut best: Option<(f64, usize)> = None;
                     let mut undefined = Vec::new();
                     for (i, line) in lines.iter().enumerate().filter(|(_, l)| l.required) {
-                        let Some(result) = line
-                            .results
+                        let Some(result) = results(line)
                             .iter()
                             .find(|x| x.method == method && x.response == r)
                         else {

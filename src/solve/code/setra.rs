@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::{AreaLoad, Context, Framework, LoadLine, Mass};
+use super::{AreaLoad, Context, Curve, Framework, LoadLine, Mass};
 use crate::model::{AddedMass, SetraClass};
 
 /// Vertical force amplitude of one pedestrian, N: 280 N for the first harmonic (cases 1 and
@@ -175,6 +175,15 @@ pub(crate) fn lines(
                         load_amplitude: area_load(force(case), equivalent, psi, cx.area),
                         added_modal_mass_kg: dm,
                         coupled_mass_kg: cx.field(j, Framework::Coupled).modal_mass + coupled,
+                        added_per_area: match mass {
+                            Mass::Empty => 0.0,
+                            Mass::Loaded => inputs.added_mass_per_area,
+                        },
+                        curve: if case == 3 {
+                            Curve::SetraSecond
+                        } else {
+                            Curve::SetraFirst
+                        },
                     }));
                 }
             }

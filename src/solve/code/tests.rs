@@ -535,3 +535,223 @@ fn factors_are_exact_where_the_rotation_is_proportional_to_the_bending() {
         }
     }
 }
+
+/// A damper at section `section` and `offset` from G: `mass` kg, or Den Hartog's optimum for
+/// mode 0 with mass ratio `mu` on its coupled effective mass there when `mass` is `None`.
+fn with_damper(mut s: Scenario, section: usize, offset: f64, mu: f64) -> Scenario {
+    use crate::solve::attached::{Framework as Seen, Place, tuning};
+    let at = Place {
+        station: s.deck.sections[section].station,
+        lateral: offset,
+    };
+    let effective =
+        tuning::effective_mass(Seen::Coupled, &s.deck, &s.modes[0], at).expect("not a node");
+    let (frequency, damping) = crate::model::den_hartog(s.modes[0].frequency, mu);
+    s.dampers.push(crate::model::Damper {
+        name: "tmd".into(),
+        section,
+        offset,
+        mass: mu * effective,
+        frequency,
+        damping,
+        tuning: None,
+    });
+    s
+}
+
+/// The point `p` of `method` in `results`.
+fn point<'r>(results: &'r [MethodResult], method: Method, p: &str) -> &'r PointAccel {
+    let r = results.iter().find(|r| r.method == method).expect("method");
+    r.points.iter().find(|x| x.name == p).expect("point")
+}
+
+#[test]
+fn without_dampers_the_frequency_domain_solve_is_the_guides_formula() {
+    // Z(ω) u = e_j on the bare structure (and with a damper of zero mass, which is left
+    // out) at the line's own frequency is F*/(2ξM) |φ(P)| to rounding, for every area line
+    // of every guide, both frameworks and both hypotheses.
+    let mut s = warren_at(1.9);
+    s.modes[0] = sine_mode(&s.deck, 1.9, 0.006, 0.08);
+    s.cases = vec![
+        LoadCase::Code(setra(SetraClass::II, AddedMass::Class)),
+        LoadCase::Code(CodeCase {
+            name: "tc5".into(),
+            model: CodeModel::Hivoss {
+                traffic: TrafficClass::TC5,
+            },
+        }),
+        LoadCase::Code(CodeCase {
+            name: "uk".into(),
+            model: CodeModel::UknaCrowd {
+                class: UknaClass::C,
+            },
+        }),
+    ];
+    let mut zero = s.clone();
+    zero.dampers.push(crate::model::Damper {
+        name: "none".into(),
+        section: 20,
+        offset: 1.0,
+        mass: 0.0,
+        frequency: 1.9,
+        damping: 0.08,
+        tuning: None,
+    });
+    assert_eq!(sheets(&zero).unwrap(), sheets(&s).unwrap());
+    let cx = Context::new(&zero);
+    assert!(cx.dampers.is_empty());
+    let fixed = crate::solve::attached::jobs::dampers(&zero);
+    let mut checked = 0;
+    for sheet in sheets(&s).unwrap() {
+        for l in sheet.lines.iter().filter(|l| l.modal_force > 0.0) {
+            let field = cx.field(l.mode, l.framework);
+            let per_area = l.added_modal_mass_kg / field.field.square;
+            let structure = damped::Structure::new(&cx, l.framework, per_area, &fixed);
+            for r in l.results.iter().filter(|r| r.method != Method::Factors) {
+                let outputs: Vec<damped::Output> = (r.points.iter())
+                    .map(|p| {
+                        let m = &s.modes[0];
+                        let theta = if l.framework == Framework::Coupled {
+                            m.phi_theta[r.section]
+                        } else {
+                            0.0
+                        };
+                        damped::Output::Point(vec![m.phi_w[r.section] + p.e * theta])
+                    })
+                    .collect();
+                let unit = structure.at(l.mode, l.frequency_hz, &outputs);
+                for (p, u) in r.points.iter().zip(unit) {
+                    let guide = p.peak_accel.value().unwrap();
+                    assert!(
+                        relative(u * l.modal_force, guide).abs() < 1e-12,
+                        "{}: {} vs {guide}",
+                        sheet.name,
+                        u * l.modal_force
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 24, "{checked}");
+}
+
+#[test]
+fn the_band_maximum_of_the_bare_structure_is_the_accelerance_peak() {
+    // max_ω ω²/(M |ω_n² − ω² + 2iξω_nω|) = 1/(2ξM √(1 − ξ²)), at ω_n/√(1 − 2ξ²): at least the
+    // guide's value at ω_n, and above it by 1/√(1 − ξ²) only.
+    let s = warren_at(1.9);
+    let cx = Context::new(&s);
+    let xi = s.modes[0].damping;
+    let structure = damped::Structure::new(&cx, Framework::Coupled, 0.0, &[]);
+    let outputs = [damped::Output::Point(vec![1.0])];
+    let band = Curve::SetraFirst.band(1.9);
+    assert!(
+        (band.0 - 1.0).abs() < 1e-12 && (band.1 - 2.6).abs() < 1e-12,
+        "{band:?}"
+    );
+    let peak = structure.peaks(0, band, 1.9, &outputs)[0];
+    let guide = structure.at(0, 1.9, &outputs)[0];
+    let mass = cx.field(0, Framework::Coupled).modal_mass;
+    assert!(relative(guide, 1.0 / (2.0 * xi * mass)).abs() < 1e-13);
+    assert!(peak.value >= guide);
+    let expected = 1.0 / (2.0 * xi * mass * (1.0 - xi * xi).sqrt());
+    assert!(
+        relative(peak.value, expected).abs() < 1e-12,
+        "{peak:?} vs {expected}"
+    );
+    let at = 1.9 / (1.0 - 2.0 * xi * xi).sqrt();
+    assert!((peak.frequency_hz - at).abs() < 1e-6, "{peak:?} vs {at}");
+}
+
+#[test]
+fn a_den_hartog_damper_brings_the_peak_to_the_fixed_points() {
+    // An SDOF (one sine mode) under Sétra's case 1 on ψ's plateau, with a TMD
+    // at midspan tuned by Den Hartog's rule: the bare resonance F*/(2ξM) falls to the height
+    // of the fixed points, √(1 + 2/μ) times the static response, in acceleration ω² times it
+    // at the upper fixed point: (ω₂/ω)² √(1 + 2/μ) F*/M (within 1 %).
+    use crate::solve::attached::tuning;
+    // Brock's damping flattens the *displacement* curve at the fixed points; the acceleration
+    // ω²|X| still rises through the upper one, so its maximum lies a little beyond it, by
+    // −0.12, +0.26, +0.97 % at μ = 0.5, 1, 2 % and +3.3 % at μ = 5 % (kept within 5 %).
+    for mu in [0.005, 0.01, 0.02, 0.05] {
+        let mut s = warren_at(1.9);
+        s.modes[0].damping = 0.0001;
+        // ξ = 0.01 %, small beside the damper's: the fixed points are those of an undamped
+        // structure.
+        let s = with_damper(s, 20, 0.0, mu);
+        let sheet = only(&s, setra(SetraClass::II, AddedMass::None));
+        for framework in [Framework::Bending, Framework::Coupled] {
+            let l = line(&sheet, framework, Mass::Empty, Some(1));
+            let method = match framework {
+                Framework::Bending => Method::Bending,
+                Framework::Coupled => Method::Coupled,
+            };
+            let with = point(&l.results, method, "G");
+            let without = point(l.without.as_ref().unwrap(), method, "G");
+            let mass = l.modal_mass_kg;
+            let bare = without.peak_accel.value().unwrap();
+            assert!(relative(bare, l.modal_force / (2.0 * 0.0001 * mass)).abs() < 1e-12);
+            let (_, upper) = tuning::fixed_point_frequencies(mu);
+            let expected =
+                upper * upper * tuning::fixed_point_amplification(mu) * l.modal_force / mass;
+            let got = with.peak_accel.value().unwrap();
+            assert!(
+                relative(got, expected).abs() < if mu <= 0.02 { 0.01 } else { 0.05 },
+                "μ {mu}: {got} vs {expected}"
+            );
+            // It governs near the upper fixed point, inside the band of Fig. 2.3.
+            let f = with.forcing_hz.unwrap();
+            assert!(relative(f, 1.9 * upper).abs() < 0.02, "{f}");
+            let [lo, hi] = l.forcing_band_hz.unwrap();
+            assert!((lo - 1.0).abs() < 1e-12 && (hi - 2.6).abs() < 1e-12);
+            // At the guide's frequency, the bare mode's, the damped structure is lower still.
+            assert!(got < 0.1 * bare);
+            // The damper's stroke and force: the force on the deck is its mass times its
+            // acceleration, m ω² |z|; in any case positive and finite.
+            let d = &l.dampers[0];
+            assert!(d.stroke_m > 0.0 && d.force_n > 0.0 && d.force_n.is_finite());
+        }
+        // The factors do not apply with a damper, and the rule's coupled value governs.
+        let g = &sheet.governing[0];
+        let factors = sheet
+            .governing
+            .iter()
+            .find(|g| g.method == Method::Factors)
+            .unwrap();
+        assert!(factors.points.iter().all(|p| p.peak_accel.is_none()));
+        assert!(g.points.iter().all(|p| p.peak_accel.is_some()));
+        assert!(sheet.without.is_some() && sheet.dampers_not_applied.is_none());
+    }
+}
+
+#[test]
+fn the_damped_response_matches_the_time_domain_systems_frequency_response() {
+    // One coupled mode with torsion and a damper off G: the accelerance of
+    // `attached::System::frf` (first-order state space, point force at the damper) is ψ(from)
+    // times the response per unit modal force here, at every frequency.
+    use crate::solve::attached::{Framework as Seen, Place, System};
+    let mut s = warren_at(1.9);
+    s.modes[0] = sine_mode(&s.deck, 1.9, 0.006, 0.1);
+    let s = with_damper(s, 20, 1.2, 0.03);
+    let cx = Context::new(&s);
+    let fixed = crate::solve::attached::jobs::dampers(&s);
+    let structure = damped::Structure::new(&cx, Framework::Coupled, 0.0, &fixed);
+    let system = System::new(Seen::Coupled, &s.deck, &s.modes, &fixed);
+    let at = |lateral| Place {
+        station: s.deck.sections[20].station,
+        lateral,
+    };
+    let from = Seen::Coupled.shape(&s.deck, &s.modes[0], at(1.2));
+    let to = Seen::Coupled.shape(&s.deck, &s.modes[0], at(-1.45));
+    let frequencies = [1.2, 1.7, 1.8, 1.9, 2.0, 2.3];
+    let reference = system.frf(at(1.2), at(-1.45), &frequencies);
+    for (f, h) in frequencies.iter().zip(reference) {
+        let here = structure.at(0, *f, &[damped::Output::Point(vec![to])])[0] * from.abs();
+        assert!(
+            relative(here, h.norm()).abs() < 1e-9,
+            "{f}: {here} vs {}",
+            h.norm()
+        );
+    }
+}

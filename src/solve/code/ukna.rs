@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::field::{self, Stretch};
 use super::harmonic::{self, Piece};
 use super::spline::Spline;
-use super::{AreaLoad, Context, Framework, LoadLine, Mass, WalkingLine};
+use super::{AreaLoad, Context, Curve, Framework, LoadLine, Mass, WalkingLine};
 use crate::model::{Group, Path, UknaClass};
 use crate::plan::WalkPath;
 use crate::solve::sdof::Oscillator;
@@ -426,6 +426,9 @@ pub(crate) fn group_lines(
                     added_modal_mass_kg: 0.0,
                     modal_accel: c.modal_accel,
                     results: Vec::new(),
+                    without: None,
+                    forcing_band_hz: None,
+                    dampers: Vec::new(),
                 };
                 out.push(cx.finish(line, coupled_mass, |z| y[z]));
             }
@@ -482,6 +485,8 @@ pub(crate) fn crowd_lines(cx: &Context, class: UknaClass) -> (CrowdInputs, Vec<L
                 load_amplitude: w,
                 added_modal_mass_kg: 0.0,
                 coupled_mass_kg: coupled_mass,
+                added_per_area: 0.0,
+                curve: Curve::Ukna(Group::Walkers),
             }));
         }
     }
