@@ -1,7 +1,7 @@
 //! Design-code load cases (issue 10): every sheet of the Bumerang-like example's code cases
 //! (Sétra classes II and I, HIVOSS TC3, UK NA walkers, joggers and crowd; 38 sections, one
 //! mode, three methods at three points). The UK NA walkers and joggers are integrated in time
-//! on five lines each, so they dominate.
+//! on five lines each, so they dominate. Then the same with one tuned mass damper.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -13,6 +13,17 @@ fn all_code_cases(c: &mut Criterion) {
     assert_eq!(fbs::solve::code::sheets(&scenario).unwrap().len(), 6);
     c.bench_function("code/bumerang, all 6 code cases", |b| {
         b.iter(|| fbs::solve::code::sheets(&scenario).expect("solves"))
+    });
+    // The same with the TMD of `bumerang-tmd.fbs`: the area loads solved in the frequency
+    // domain with the damper, each point at its worst forcing frequency.
+    let damped = bumerang_code_cases::with_tmd();
+    assert!(
+        fbs::solve::code::sheets(&damped).unwrap()[0]
+            .without
+            .is_some()
+    );
+    c.bench_function("code/bumerang, all 6 code cases, one TMD", |b| {
+        b.iter(|| fbs::solve::code::sheets(&damped).expect("solves"))
     });
 }
 

@@ -287,3 +287,49 @@ fn checks_apply_to_code_cases() {
     assert_eq!(every.governing.as_ref().unwrap().case, "class_I");
     assert!((every.value.unwrap() - 8.545).abs() < 0.001);
 }
+
+#[test]
+fn with_the_tmd_the_area_loads_carry_it_and_the_moving_groups_say_they_do_not() {
+    // The TMD of bumerang-tmd.fbs (Den Hartog, μ = 2 %, under C at S22).
+    let bare = all();
+    let damped = sheets(&bumerang_code_cases::with_tmd()).expect("solves");
+    for (b, d) in bare.iter().zip(&damped) {
+        match d.model {
+            "ukna-walkers" | "ukna-joggers" => {
+                // Computed on the bare structure, and the sheet says why.
+                assert!(d.dampers_not_applied.is_some() && d.without.is_none());
+                assert_eq!(b.governing, d.governing);
+            }
+            _ => {
+                // `without` is the guide's sheet on the bare structure, bit for bit.
+                assert_eq!(d.without.as_ref(), Some(&b.governing), "{}", d.name);
+                assert!(d.dampers_not_applied.is_none());
+                for method in [Method::Bending, Method::Coupled] {
+                    for point in ["A", "G", "C"] {
+                        let (without, with) =
+                            (governing(b, method, point), governing(d, method, point));
+                        assert!(with < 0.25 * without, "{}: {with} vs {without}", d.name);
+                    }
+                }
+                // The worst forcing frequency is off the bare mode's, inside the line's band.
+                for l in d.lines.iter().filter(|l| l.modal_force > 0.0) {
+                    let [lo, hi] = l.forcing_band_hz.unwrap();
+                    for p in l.results.iter().flat_map(|r| &r.points) {
+                        let f = p.forcing_hz.unwrap();
+                        assert!(
+                            lo <= f && f <= hi && (f - l.frequency_hz).abs() > 0.03,
+                            "{f} in [{lo}, {hi}], mode at {}",
+                            l.frequency_hz
+                        );
+                    }
+                    assert_eq!(l.dampers.len(), 1);
+                }
+            }
+        }
+    }
+    // Sétra class II (`sparse`) fails mean comfort at C without the damper (> 1 m/s²) and
+    // gives maximum comfort with it (≤ 0.5 m/s²).
+    let (b, d) = (&bare[0], &damped[0]);
+    assert!(governing(b, Method::Coupled, "C") > 1.0);
+    assert!(governing(d, Method::Coupled, "C") < 0.5);
+}

@@ -76,25 +76,134 @@ pub fn notes(report: &Report) -> Vec<String> {
             .find_map(|d| d.attached.as_ref()?.factors_not_applicable.as_deref()),
         CaseReport::Code(_) => None,
     });
+    let damped_factors = (report.cases.iter()).any(|c| match c {
+        CaseReport::Code(c) => (c.without.iter().flatten()).any(|r| r.method == Method::Factors),
+        _ => false,
+    });
+    let dropped =
+        dropped.or(damped_factors.then_some(crate::solve::attached::FACTORS_DO_NOT_APPLY));
     if let Some(why) = dropped {
         out.push(format!(
             "the factor method does not apply with oscillators on the deck: {why}"
         ));
     }
-    let codes: Vec<&str> = (report.cases.iter())
-        .filter_map(|c| match c {
-            CaseReport::Code(c) => Some(c.case.as_str()),
-            _ => None,
-        })
-        .collect();
-    if !report.dampers.is_empty() && !codes.is_empty() {
+    let codes = (report.cases.iter()).filter_map(|c| match c {
+        CaseReport::Code(c) => Some(c),
+        _ => None,
+    });
+    let (mut damped, mut bare) = (Vec::new(), Vec::new());
+    for c in codes {
+        if c.without.is_some() {
+            damped.push(c.case.as_str());
+        }
+        if let Some(why) = &c.dampers_not_applied {
+            bare.push(format!(
+                "design-code case {} ({}): without the dampers: {why}",
+                c.case, c.model
+            ));
+        }
+    }
+    if !damped.is_empty() {
         out.push(format!(
-            "the design-code cases ({}) ignore the dampers: each guide's sheet is its own \
-             steady-state formula on the bare structure's modes",
-            codes.join(", ")
+            "the design-code cases {} carry the dampers: the guide's load on its mode, solved \
+             in the frequency domain with every mode and damper, at the worst forcing frequency \
+             of the band where the guide's ψ or k(f) is positive (the guide's frequency, the \
+             bare mode's, falls between the two peaks a damper makes)",
+            damped.join(", ")
         ));
     }
+    out.extend(bare);
     out
+}
+
+/// Every comparison with and without the dampers / interaction: walkers, crowds, code cases.
+pub fn comparisons(report: &Report) -> Vec<Comparison> {
+    let crowds = report.cases.iter().filter_map(|c| match c {
+        CaseReport::Crowd(c) => crowd(c),
+        _ => None,
+    });
+    walkers(report)
+        .into_iter()
+        .chain(crowds)
+        .chain(codes(report))
+        .collect()
+}
+
+/// The design-code cases' governing peak accelerations with and without the dampers, per
+/// case, method and section at the point of the largest peak without, with the forcing
+/// frequency that governs and the dampers' strokes and forces under that line's load.
+pub fn codes(report: &Report) -> Option<Comparison> {
+    let mut rows = Vec::new();
+    for case in &report.cases {
+        let CaseReport::Code(c) = case else { continue };
+        let Some(without) = &c.without else { continue };
+        for with in c.results.iter().filter(|r| r.method != Method::Factors) {
+            let Some(before) = without
+                .iter()
+                .find(|r| r.method == with.method && r.section == with.section)
+            else {
+                continue;
+            };
+            let point = (before.points.iter())
+                .filter_map(|(name, p)| p.peak_accel.map(|v| (name, v)))
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .map_or_else(String::new, |(name, _)| name.to_owned());
+            let after = with.points.get(&point);
+            let line = after.and_then(|p| p.load).and_then(|i| c.loads.get(i));
+            let forcing = line
+                .and_then(|l| {
+                    l.results
+                        .iter()
+                        .find(|r| r.method == with.method && r.section == with.section)
+                })
+                .and_then(|r| r.points.get(&point))
+                .and_then(|p| p.forcing_hz);
+            let strokes = line.map_or(String::new(), |l| {
+                (l.dampers.iter())
+                    .map(|d| {
+                        format!(
+                            "{} {} mm, {} N",
+                            d.name,
+                            sig(1000.0 * d.stroke_m, DIGITS),
+                            sig(d.force_n, DIGITS)
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            });
+            let before = before.points.get(&point).and_then(|p| p.peak_accel);
+            let after = after.and_then(|p| p.peak_accel);
+            rows.push(vec![
+                c.case.clone(),
+                with.method.to_string(),
+                format!("{} {point}", with.section),
+                before.map_or("—".into(), |v| sig(v, DIGITS)),
+                after.map_or("—".into(), |v| sig(v, DIGITS)),
+                change(before, after),
+                forcing.map_or("—".into(), |f| sig(f, 4)),
+                strokes,
+            ]);
+        }
+    }
+    (!rows.is_empty()).then(|| Comparison {
+        title: "design-code cases with and without dampers, at the point of the largest peak \
+                without: governing peak acceleration [m/s²]; with dampers at the worst forcing \
+                frequency of the guide's band"
+            .into(),
+        header: [
+            "case",
+            "method",
+            "point",
+            "without",
+            "with",
+            "change",
+            "forcing [Hz]",
+            "stroke, force",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    })
 }
 
 /// The walkers' peak accelerations with and without, per case, method and point, with the

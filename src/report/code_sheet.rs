@@ -2,16 +2,17 @@
 //! numbers rounded once, the guide's coefficients under the solver's names (`psi`,
 //! `n_equivalent`, `range`, `n_prime`, `k`, `gamma`, …). Nothing here computes.
 
-use super::contents::{CodeLoadReport, CodeMethodReport, CodePointReport, CodeReport};
+use super::contents::{
+    CodeDamperReport, CodeLoadReport, CodeMethodReport, CodePointReport, CodeReport,
+};
 use super::ordered::round;
 use crate::model::{DeckLine, Scenario};
 use crate::solve::results::{
-    Accel, CodeMethodResult, Curve, Framework, Mass, Sheet, WalkPath, WalkingLine,
+    Accel, CodeGoverning, CodeMethodResult, Curve, Framework, Mass, Sheet, WalkPath, WalkingLine,
 };
 
 /// The report of one sheet.
 pub fn code_report(scenario: &Scenario, sheet: &Sheet) -> CodeReport {
-    let section = |z: usize| scenario.deck.sections[z].name.clone();
     CodeReport {
         case: sheet.name.clone(),
         declared: sheet.case.is_some(),
@@ -19,34 +20,9 @@ pub fn code_report(scenario: &Scenario, sheet: &Sheet) -> CodeReport {
         class: sheet.class,
         load_model: sheet.load_model.clone(),
         inputs: rounded(&sheet.inputs),
-        results: sheet
-            .governing
-            .iter()
-            .map(|g| CodeMethodReport {
-                method: g.method,
-                section: section(g.section),
-                points: g
-                    .points
-                    .iter()
-                    .map(|p| {
-                        let value = crate::assess::observations::code_value(p);
-                        let reason = match &value {
-                            crate::assess::observations::Value::Undefined { reason } => {
-                                Some(reason.clone())
-                            }
-                            _ => None,
-                        };
-                        let point = CodePointReport {
-                            e_m: round(p.e),
-                            peak_accel: reason.is_none().then(|| p.peak_accel.map(round)).flatten(),
-                            load: p.line,
-                            reason,
-                        };
-                        (p.name.clone(), point)
-                    })
-                    .collect(),
-            })
-            .collect(),
+        results: governing(scenario, &sheet.governing),
+        without: sheet.without.as_ref().map(|g| governing(scenario, g)),
+        dampers_not_applied: sheet.dampers_not_applied.map(String::from),
         curves: sheet
             .curves
             .iter()
@@ -75,9 +51,53 @@ pub fn code_report(scenario: &Scenario, sheet: &Sheet) -> CodeReport {
                 modal_mass_kg: round(l.modal_mass_kg),
                 added_modal_mass_kg: round(l.added_modal_mass_kg),
                 results: l.results.iter().map(|r| method(scenario, r)).collect(),
+                without: (l.without.as_ref())
+                    .map(|w| w.iter().map(|r| method(scenario, r)).collect()),
+                forcing_band_hz: l.forcing_band_hz.map(|b| b.map(round)),
+                dampers: (l.dampers.iter())
+                    .map(|d| CodeDamperReport {
+                        name: scenario.dampers[d.damper].name.clone(),
+                        stroke_m: round(d.stroke_m),
+                        stroke_frequency_hz: round(d.stroke_frequency_hz),
+                        force_n: round(d.force_n),
+                        force_frequency_hz: round(d.force_frequency_hz),
+                    })
+                    .collect(),
             })
             .collect(),
     }
+}
+
+/// The governing values per method and section, each point with the line it comes from.
+fn governing(scenario: &Scenario, governing: &[CodeGoverning]) -> Vec<CodeMethodReport> {
+    governing
+        .iter()
+        .map(|g| CodeMethodReport {
+            method: g.method,
+            section: scenario.deck.sections[g.section].name.clone(),
+            points: g
+                .points
+                .iter()
+                .map(|p| {
+                    let value = crate::assess::observations::code_value(p);
+                    let reason = match &value {
+                        crate::assess::observations::Value::Undefined { reason } => {
+                            Some(reason.clone())
+                        }
+                        _ => None,
+                    };
+                    let point = CodePointReport {
+                        e_m: round(p.e),
+                        peak_accel: reason.is_none().then(|| p.peak_accel.map(round)).flatten(),
+                        load: p.line,
+                        reason,
+                        forcing_hz: None,
+                    };
+                    (p.name.clone(), point)
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 fn method(scenario: &Scenario, r: &CodeMethodResult) -> CodeMethodReport {
@@ -97,6 +117,7 @@ fn method(scenario: &Scenario, r: &CodeMethodResult) -> CodeMethodReport {
                     peak_accel,
                     load: None,
                     reason,
+                    forcing_hz: p.forcing_hz.map(round),
                 };
                 (p.name.clone(), point)
             })

@@ -332,6 +332,13 @@ pub struct CodeReport {
     /// The governing peak acceleration per method and section: the largest over modes,
     /// hypotheses and required lines.
     pub results: Vec<CodeMethodReport>,
+    /// With dampers on the deck: the governing values of the guide's sheet on the bare
+    /// structure (`results` are the structure's with the dampers).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<CodeMethodReport>>,
+    /// With dampers on the deck, why this case's values are the bare structure's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dampers_not_applied: Option<String>,
     pub loads: Vec<CodeLoadReport>,
     /// The guide's coefficient against frequency (label, (f, value) points), for the chart;
     /// not part of the JSON contract.
@@ -363,7 +370,29 @@ pub struct CodeLoadReport {
     pub modal_force_n: f64,
     pub modal_mass_kg: f64,
     pub added_modal_mass_kg: f64,
+    /// With dampers on the deck, the structure's with them, each point at its worst forcing
+    /// frequency in `forcing_band_hz`.
     pub results: Vec<CodeMethodReport>,
+    /// With dampers on the deck: the guide's values on the bare structure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<CodeMethodReport>>,
+    /// With dampers on the deck: the forcing frequencies searched, Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forcing_band_hz: Option<[f64; 2]>,
+    /// With dampers on the deck: each damper's largest stroke and force under this load.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub dampers: Vec<CodeDamperReport>,
+}
+
+/// A damper's largest stroke and force under a code line's load, each at its own worst
+/// forcing frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CodeDamperReport {
+    pub name: String,
+    pub stroke_m: f64,
+    pub stroke_frequency_hz: f64,
+    pub force_n: f64,
+    pub force_frequency_hz: f64,
 }
 
 /// One method's peak accelerations at the points of one section, for a code case.
@@ -385,6 +414,9 @@ pub struct CodePointReport {
     pub load: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// With dampers on the deck, in a line's results: the forcing frequency of this peak, Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forcing_hz: Option<f64>,
 }
 
 /// A single walker's crossing.

@@ -587,11 +587,7 @@ impl Page {
             let _ = writeln!(self.out, "<li>{}</li>", escape(&note));
         }
         self.push("</ul>\n");
-        let crowds = report.cases.iter().filter_map(|c| match c {
-            CaseReport::Crowd(c) => super::attached::crowd(c),
-            _ => None,
-        });
-        for comparison in super::attached::walkers(report).into_iter().chain(crowds) {
+        for comparison in super::attached::comparisons(report) {
             let _ = writeln!(
                 self.out,
                 "<h3>{}</h3>\n<table>\n<tr>",

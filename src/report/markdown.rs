@@ -304,11 +304,7 @@ fn attached(report: &Report) -> String {
     for note in notes {
         let _ = writeln!(out, "- {}", cell(&note));
     }
-    let crowds = report.cases.iter().filter_map(|c| match c {
-        CaseReport::Crowd(c) => super::attached::crowd(c),
-        _ => None,
-    });
-    for comparison in super::attached::walkers(report).into_iter().chain(crowds) {
+    for comparison in super::attached::comparisons(report) {
         let _ = writeln!(out, "\n{}\n", cell(&comparison.title));
         let header: Vec<String> = comparison.header.iter().map(|h| cell(h)).collect();
         let _ = writeln!(out, "| {} |", header.join(" | "));

@@ -424,11 +424,7 @@ fn attached(report: &Report) -> String {
     for note in notes {
         let _ = writeln!(out, "  {note}");
     }
-    let crowds = report.cases.iter().filter_map(|c| match c {
-        CaseReport::Crowd(c) => super::attached::crowd(c),
-        _ => None,
-    });
-    for comparison in super::attached::walkers(report).into_iter().chain(crowds) {
+    for comparison in super::attached::comparisons(report) {
         let columns = (comparison.header.iter().enumerate()).map(|(i, h)| {
             let align = if (3..6).contains(&i) {
                 Align::Right

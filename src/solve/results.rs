@@ -235,9 +235,6 @@ pub enum Undefined {
     PureTorsion,
     /// φ_w = 0 at the response section (a node of the mode), so φ_θ/φ_w has no value there.
     NodeAtSection,
-    /// Dampers on the deck: the factors compare two frameworks that the dampers change
-    /// differently ([`crate::solve::attached::FACTORS_DO_NOT_APPLY`]).
-    Attached,
 }
 
 impl Undefined {
@@ -249,10 +246,6 @@ impl Undefined {
             }
             Undefined::NodeAtSection => {
                 "φ_w = 0 at the response section: the factors (Eq. 18–19) are undefined there"
-            }
-            Undefined::Attached => {
-                "dampers on the deck: the factors (Eq. 18–19) do not apply (they relate two \
-                 frameworks that an attached oscillator changes differently)"
             }
         }
     }

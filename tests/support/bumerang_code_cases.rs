@@ -20,13 +20,30 @@ analysis {
 }
 ";
 
+/// The tuned mass damper of `scenarios/bumerang-tmd.fbs`.
+pub const TMD: &str = "
+damper tmd {
+  at S22 offset 2.19 m
+  tuning den-hartog for V2 mass ratio 2 %
+}
+";
+
 /// The Bumerang-like deck and mode with [`CODE_CASES`].
 pub fn scenario() -> Checked<Scenario> {
+    with("")
+}
+
+/// The same with the [`TMD`] on the deck.
+pub fn with_tmd() -> Checked<Scenario> {
+    with(TMD)
+}
+
+fn with(extra: &str) -> Checked<Scenario> {
     let text = include_str!("../../scenarios/bumerang-synthetic.fbs");
     let deck_and_modes = &text[..text
         .find("# The paper's three test subjects")
         .expect("layout")];
-    let text = format!("{deck_and_modes}{CODE_CASES}");
+    let text = format!("{deck_and_modes}{extra}{CODE_CASES}");
     match fbs::check(Sources::in_memory("bumerang-code-cases.fbs", text)) {
         Ok(loaded) => loaded.output.scenario,
         Err(failure) => panic!("{}", failure.render(fbs::diag::Style::Plain)),

@@ -661,11 +661,9 @@ impl Context<'_> {
 
     /// The line with the dampers on the deck ([`damped`]): its results become the
     /// structure's with them, each point at its worst forcing frequency of the band, the
-    /// guide's values move to `without`, and the factors method is undefined.
+    /// guide's values move to `without`, and the factors method is left out (it does not
+    /// apply with oscillators on the deck, [`crate::solve::attached::FACTORS_DO_NOT_APPLY`]).
     fn damp(&self, mut line: LoadLine, load: &AreaLoad) -> LoadLine {
-        let structure =
-            damped::Structure::new(self, load.framework, load.added_per_area, &self.dampers);
-        let band = load.curve.band(load.frequency_hz);
         let shape = |e: f64, z: usize| -> Vec<f64> {
             (self.scenario.modes.iter())
                 .map(|m| match load.framework {
@@ -674,30 +672,20 @@ impl Context<'_> {
                 })
                 .collect()
         };
-        let peaks = |outputs: &[damped::Output]| {
-            if line.modal_force == 0.0 {
-                let none = damped::Peak {
-                    value: 0.0,
-                    frequency_hz: load.frequency_hz,
-                };
-                vec![none; outputs.len()]
-            } else {
-                structure.peaks(load.mode, band, load.frequency_hz, outputs)
-            }
-        };
         let bare = line.results.clone();
+        line.results.retain(|r| r.method != Method::Factors);
+        line.without = Some(bare);
+        // No load, no response: every value stays 0, at no particular frequency.
+        if line.modal_force == 0.0 {
+            return line;
+        }
+        let structure =
+            damped::Structure::new(self, load.framework, load.added_per_area, &self.dampers);
+        let band = load.curve.band(load.frequency_hz);
+        let peaks = |outputs: &[damped::Output]| {
+            structure.peaks(load.mode, band, load.frequency_hz, outputs)
+        };
         for result in &mut line.results {
-            if result.method == Method::Factors {
-                result.alpha_tors = None;
-                result.arm = None;
-                for p in &mut result.points {
-                    p.alpha_pos = None;
-                    p.peak_accel = Accel::Undefined {
-                        undefined: Undefined::Attached,
-                    };
-                }
-                continue;
-            }
             let outputs: Vec<damped::Output> = (result.points.iter())
                 .map(|p| damped::Output::Point(shape(p.e, result.section)))
                 .collect();
@@ -719,7 +707,6 @@ impl Context<'_> {
                 force_frequency_hz: pair[1].frequency_hz,
             })
             .collect();
-        line.without = Some(bare);
         line.forcing_band_hz = Some([band.0.min(load.frequency_hz), band.1.max(load.frequency_hz)]);
         line
     }
@@ -864,7 +851,8 @@ fn method_result(
     }
 }
 
-/// The largest required value per method, response and point, of the `results` of each line.
+/// The largest required value per method, response and point, of the `results` of each line;
+/// a method that no line gives (the factors with dampers) has none.
 fn governing<'l>(
     scenario: &Scenario,
     lines: &'l [LoadLine],
@@ -873,6 +861,11 @@ fn governing<'l>(
     let mut out = Vec::new();
     for (r, response) in scenario.analysis.responses.iter().enumerate() {
         for &method in &scenario.analysis.methods {
+            // The factors are left out of the lines with dampers on the deck.
+            let given = |l: &'l LoadLine| results(l).iter().any(|x| x.method == method);
+            if !lines.is_empty() && !lines.iter().any(given) {
+                continue;
+            }
             let points = response
                 .points
                 .iter()

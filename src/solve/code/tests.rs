@@ -712,16 +712,35 @@ fn a_den_hartog_damper_brings_the_peak_to_the_fixed_points() {
             let d = &l.dampers[0];
             assert!(d.stroke_m > 0.0 && d.force_n > 0.0 && d.force_n.is_finite());
         }
-        // The factors do not apply with a damper, and the rule's coupled value governs.
-        let g = &sheet.governing[0];
-        let factors = sheet
-            .governing
-            .iter()
-            .find(|g| g.method == Method::Factors)
-            .unwrap();
-        assert!(factors.points.iter().all(|p| p.peak_accel.is_none()));
-        assert!(g.points.iter().all(|p| p.peak_accel.is_some()));
-        assert!(sheet.without.is_some() && sheet.dampers_not_applied.is_none());
+        // The factors do not apply with a damper: no line gives them, nothing governs for
+        // them, and the bare sheet keeps them.
+        assert!(
+            sheet
+                .lines
+                .iter()
+                .flat_map(|l| &l.results)
+                .all(|r| r.method != Method::Factors)
+        );
+        assert_eq!(
+            sheet.governing.iter().map(|g| g.method).collect::<Vec<_>>(),
+            [Method::Bending, Method::Coupled]
+        );
+        assert!(
+            sheet
+                .governing
+                .iter()
+                .flat_map(|g| &g.points)
+                .all(|p| p.peak_accel.is_some())
+        );
+        let without = sheet.without.as_ref().unwrap();
+        assert_eq!(without.len(), 3);
+        assert!(
+            without
+                .iter()
+                .flat_map(|g| &g.points)
+                .all(|p| p.peak_accel.is_some())
+        );
+        assert!(sheet.dampers_not_applied.is_none());
     }
 }
 
