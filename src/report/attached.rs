@@ -76,12 +76,11 @@ pub fn notes(report: &Report) -> Vec<String> {
             .find_map(|d| d.attached.as_ref()?.factors_not_applicable.as_deref()),
         CaseReport::Code(_) => None,
     });
-    let damped_factors = (report.cases.iter()).any(|c| match c {
-        CaseReport::Code(c) => (c.without.iter().flatten()).any(|r| r.method == Method::Factors),
-        _ => false,
+    let in_codes = report.cases.iter().find_map(|c| match c {
+        CaseReport::Code(c) => c.factors_not_applicable.as_deref(),
+        _ => None,
     });
-    let dropped =
-        dropped.or(damped_factors.then_some(crate::solve::attached::FACTORS_DO_NOT_APPLY));
+    let dropped = dropped.or(in_codes);
     if let Some(why) = dropped {
         out.push(format!(
             "the factor method does not apply with oscillators on the deck: {why}"

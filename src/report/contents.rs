@@ -339,6 +339,9 @@ pub struct CodeReport {
     /// With dampers on the deck, why this case's values are the bare structure's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dampers_not_applied: Option<String>,
+    /// With dampers on the deck, why `results` leave out the factor method.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factors_not_applicable: Option<String>,
     pub loads: Vec<CodeLoadReport>,
     /// The guide's coefficient against frequency (label, (f, value) points), for the chart;
     /// not part of the JSON contract.

@@ -21,7 +21,7 @@
 //! hypotheses, load cases (and walking lines) that the guide requires; modes are not
 //! superposed.
 
-mod damped;
+pub mod damped;
 pub mod field;
 pub mod harmonic;
 pub mod hivoss;
@@ -68,6 +68,10 @@ pub struct Sheet {
     /// walkers and joggers).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dampers_not_applied: Option<&'static str>,
+    /// With dampers on the deck and the factors method asked, why its lines leave it out
+    /// ([`crate::solve::attached::FACTORS_DO_NOT_APPLY`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factors_not_applicable: Option<&'static str>,
     /// The guide's frequency coefficient against frequency, for the report's chart: Sétra's
     /// ψ of Figs 2.3 and 2.4, HIVOSS's ψ, UK NA's k(f) of Fig. NA.8.
     pub curves: Vec<Curve>,
@@ -512,6 +516,10 @@ impl<'a> Context<'a> {
             governing: governing(self.scenario, &lines, |l| &l.results),
             without,
             dampers_not_applied: (damped && moving).then_some(MOVING_FORCE_WITHOUT_DAMPERS),
+            factors_not_applicable: (damped
+                && !moving
+                && self.scenario.analysis.methods.contains(&Method::Factors))
+            .then_some(crate::solve::attached::FACTORS_DO_NOT_APPLY),
             curves: curves(&code.model),
             lines,
         })
