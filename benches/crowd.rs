@@ -8,8 +8,13 @@
 //! - `crowd_job/bumerang_1.0`: the same realisation as the solver runs it, through the
 //!   structure too (modal forces, oscillators and metrics of all three methods at S22), with
 //!   its throughput in agent-steps (pedestrians × SFM steps) per second.
+//! - `crowd_job/bumerang_1.0, interaction`: the same job with `interaction { model
+//!   shahabpoor-2016 }` in the crowd case (issue 13: ≤ 3× the job without): every pedestrian's
+//!   body follows its simulated heel strikes over the deck, and the structure also runs
+//!   without them for the report's comparison.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use fbs::model::{Checked, Scenario};
 use fbs::plan::crowd_size;
 use fbs::solve::crowd::{Agents, Population, Sfm, SfmParams, Walls};
 use fbs::solve::crowd_study::{JobId, Record, Window, realise};
@@ -70,7 +75,8 @@ fn realisation(c: &mut Criterion) {
     group.finish();
 }
 
-fn crowd_job(c: &mut Criterion) {
+/// The Bumerang-like deck with one crowd case at 1.0 ped/m², `extra` written in the crowd block.
+fn crowd_scenario(extra: &str) -> Checked<Scenario> {
     let text = include_str!("../scenarios/bumerang-synthetic.fbs");
     let deck_and_modes = &text[..text
         .find("# The paper's three test subjects")
@@ -78,24 +84,39 @@ fn crowd_job(c: &mut Criterion) {
     let text = format!(
         "{deck_and_modes}
          crowd flow {{ density 1.0 ped/m^2  runs 1  speed normal(1.34 m/s, 0.26 m/s)
-           mass lognormal(73.85 kg, 15.68 kg)  duration 120 s  warmup 20 s  seed 1 }}
+           mass lognormal(73.85 kg, 15.68 kg)  duration 120 s  warmup 20 s  seed 1 {extra} }}
          analysis {{ method bending, coupled, factors  response at S22 points A, G, C }}"
     );
-    let scenario = match fbs::check(Sources::in_memory("bench.fbs", text)) {
+    match fbs::check(Sources::in_memory("bench.fbs", text)) {
         Ok(loaded) => loaded.output.scenario,
         Err(failure) => panic!("{}", failure.render(fbs::diag::Style::Plain)),
-    };
-    let jobs = fbs::plan::plan(&scenario);
-    assert_eq!(jobs.len(), 1);
+    }
+}
+
+fn crowd_job(c: &mut Criterion) {
     let params = SfmParams::default();
-    let n = crowd_size(1.0, scenario.deck.area()) as u64;
     let steps = (140.0 / params.dt).round() as u64;
     let mut group = c.benchmark_group("crowd_job");
     group.sample_size(10);
-    group.throughput(Throughput::Elements(n * steps));
-    group.bench_function("bumerang_1.0", |b| {
-        b.iter(|| fbs::solve::run_job(&scenario, &jobs[0]).expect("solves"))
-    });
+    // The same realisation without and with the walkers' bodies (issue 13: ≤ 3× for
+    // interaction); the second runs the structure twice, with the bodies following the
+    // simulated trajectories and without them for the report's comparison.
+    for (label, extra) in [
+        ("bumerang_1.0", ""),
+        (
+            "bumerang_1.0, interaction",
+            "interaction { model shahabpoor-2016 }",
+        ),
+    ] {
+        let scenario = crowd_scenario(extra);
+        let jobs = fbs::plan::plan(&scenario);
+        assert_eq!(jobs.len(), 1);
+        let n = crowd_size(1.0, scenario.deck.area()) as u64;
+        group.throughput(Throughput::Elements(n * steps));
+        group.bench_function(label, |b| {
+            b.iter(|| fbs::solve::run_job(&scenario, &jobs[0]).expect("solves"))
+        });
+    }
     group.finish();
 }
 

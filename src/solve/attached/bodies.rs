@@ -56,14 +56,19 @@ struct Body {
     mass: f64,
     /// w = (ω², 2ξω).
     w: [f64; 2],
+    /// Its group's transition for the current step length.
+    step: BodyStep,
     /// Its track's end, s.
     end: f64,
+    /// The shapes under it are quadratics in the time since `anchor` (in
+    /// [`Bodies::coefficients`]) until `until`, s: until it reaches a track point or a section.
+    anchor: f64,
+    until: f64,
     /// (r, ṙ) at the current node, and ŷ of the step being taken.
     y: [f64; 2],
     predicted: [f64; 2],
-    /// Where it is at the end of the step: lateral offset and weight between sections.
-    lateral: f64,
-    t: f64,
+    /// Its largest stroke and force so far.
+    peaks: MovingPeaks,
 }
 
 impl Body {
@@ -87,10 +92,14 @@ pub struct Bodies<'a> {
     steps: Vec<(u64, Vec<BodyStep>)>,
     current: usize,
     /// The bodies on the deck, and per mode j the ψ_j of each of them at the current node
-    /// and at the end of the step (in the same order).
+    /// and at the end of the step, and the coefficients of ψ_j as a quadratic in time (see
+    /// [`System::moving_shape`]), in the same order.
     on: Vec<Body>,
     psi: Vec<Vec<f64>>,
     psi_next: Vec<Vec<f64>>,
+    coefficients: Vec<Vec<[f64; 3]>>,
+    /// Scratch for one body's coefficients.
+    shape: Vec<[f64; 3]>,
     /// ü = ψᵀq̈ of each body at the current node, and a = m w·ŷ for the step being taken.
     udd: Vec<f64>,
     a: Vec<f64>,
@@ -103,7 +112,7 @@ pub struct Bodies<'a> {
     earliest_end: f64,
     /// 1 / M_j per included mode.
     inverse: Vec<f64>,
-    pub peaks: Vec<MovingPeaks>,
+    peaks: Vec<MovingPeaks>,
     // Scratch for the step's linear system.
     rhs: Vec<f64>,
     coupling: Vec<f64>,
@@ -141,6 +150,8 @@ impl<'a> Bodies<'a> {
             on: Vec::new(),
             psi: vec![Vec::new(); m],
             psi_next: vec![Vec::new(); m],
+            coefficients: vec![Vec::new(); m],
+            shape: vec![[0.0; 3]; m],
             udd: Vec::new(),
             a: Vec::new(),
             occupancy: square(),
@@ -162,12 +173,44 @@ impl<'a> Bodies<'a> {
         self.on.is_empty()
     }
 
-    /// The bodies' transitions for steps of length `h`.
+    /// The bodies' transitions for steps of length `h`, before the bodies join at a run's
+    /// first node.
     pub fn prepare(&mut self, h: f64) {
         let groups = &self.groups;
         self.current = super::integrate::cached(&mut self.steps, h, |h| {
             groups.iter().map(|g| BodyStep::new(g, h)).collect()
         });
+        let steps = &self.steps[self.current].1;
+        for body in &mut self.on {
+            body.step = steps[body.group];
+        }
+    }
+
+    /// Where body `b` is at `time`: the coefficients of its shapes from then, and until when
+    /// they hold.
+    fn follow(&mut self, b: usize, time: f64) {
+        let body = &mut self.on[b];
+        let track = &self.moving[body.id].track;
+        let (at, rate, next_point) = track.motion(time, &mut body.cursor);
+        let lasts = (self.system).moving_shape(at, rate, &mut body.section, &mut self.shape);
+        body.anchor = time;
+        body.until = next_point.min(time + lasts);
+        for (column, &c) in self.coefficients.iter_mut().zip(&self.shape) {
+            column[b] = c;
+        }
+    }
+
+    /// A body leaves the deck: its peaks are kept.
+    fn retire(&mut self, body: &Body) {
+        self.peaks[body.id] = body.peaks;
+    }
+
+    /// The bodies' largest strokes and forces, in the order of the moving bodies.
+    pub fn into_peaks(mut self) -> Vec<MovingPeaks> {
+        for body in std::mem::take(&mut self.on) {
+            self.retire(&body);
+        }
+        self.peaks
     }
 
     /// Bodies whose track starts by node `n` (and lasts at least until the next node) step
@@ -186,26 +229,30 @@ impl<'a> Bodies<'a> {
             if spec.track.end() < next - TIME_TOLERANCE {
                 continue;
             }
-            let (mut cursor, mut section) = (0, 0);
-            let mut psi = vec![0.0; self.system.m()];
-            let at = spec.track.at(t, &mut cursor);
-            self.system.shape_near(at, &mut section, &mut psi);
             let group = self.group_of[body];
-            add_mass(spec.body.mass, &psi, &mut self.mass_at_start[group]);
             self.earliest_end = self.earliest_end.min(spec.track.end());
             self.on.push(Body {
                 id: body,
-                cursor,
-                section,
+                cursor: 0,
+                section: 0,
                 group,
                 mass: spec.body.mass,
                 w: weights(&spec.body),
+                step: self.steps[self.current].1[group],
                 end: spec.track.end(),
+                anchor: t,
+                until: t,
                 y: [0.0; 2],
                 predicted: [0.0; 2],
-                lateral: at.lateral,
-                t: 0.0,
+                peaks: MovingPeaks::default(),
             });
+            for column in &mut self.coefficients {
+                column.push([0.0; 3]);
+            }
+            let b = self.on.len() - 1;
+            self.follow(b, t);
+            let psi: Vec<f64> = self.coefficients.iter().map(|c| c[b][0]).collect();
+            add_mass(spec.body.mass, &psi, &mut self.mass_at_start[group]);
             self.udd.push(dot(&psi, qdd));
             self.a.push(0.0);
             for ((column, next), &p) in self.psi.iter_mut().zip(&mut self.psi_next).zip(&psi) {
@@ -237,11 +284,15 @@ impl<'a> Bodies<'a> {
                 *g -= p * force * inverse;
             }
             add_mass(-body.mass, &psi, &mut self.mass_at_start[body.group]);
+            self.retire(&body);
             // The last body takes its place.
             self.on.swap_remove(b);
             self.udd.swap_remove(b);
             self.a.swap_remove(b);
             for column in self.psi.iter_mut().chain(&mut self.psi_next) {
+                column.swap_remove(b);
+            }
+            for column in &mut self.coefficients {
                 column.swap_remove(b);
             }
         }
@@ -279,15 +330,10 @@ impl<'a> Bodies<'a> {
         base: &X,
         g1: &mut [f64],
     ) {
-        let (system, m) = (self.system, self.system.m());
-        let steps = &self.steps[self.current].1;
-        // Where each body is at t1; ŷ = Φ_h y − Γ₀_h ü and a = m w·ŷ.
+        let m = self.system.m();
+        // ŷ = Φ_h y − Γ₀_h ü and a = m w·ŷ.
         for ((body, a), &udd) in self.on.iter_mut().zip(&mut self.a).zip(&self.udd) {
-            let at = self.moving[body.id].track.at(t1, &mut body.cursor);
-            let between = system.segment_near(at.station, &mut body.section);
-            (body.t, body.lateral) = (between.t, at.lateral);
-            let step = &steps[body.group];
-            let ([r, rd], w) = (body.y, body.w);
+            let ([r, rd], w, step) = (body.y, body.w, &body.step);
             let p = [
                 step.phi[0] * r + step.phi[1] * rd - step.g0[0] * udd,
                 step.phi[2] * r + step.phi[3] * rd - step.g0[1] * udd,
@@ -295,10 +341,17 @@ impl<'a> Bodies<'a> {
             body.predicted = p;
             *a = body.mass * (w[0] * p[0] + w[1] * p[1]);
         }
-        // The shapes there, and ĝ += ψ a / M.
-        for (j, next) in self.psi_next.iter_mut().enumerate() {
-            for (p, body) in next.iter_mut().zip(&self.on) {
-                *p = system.shape_of(j, body.section, body.t, body.lateral);
+        // The shapes at t1 (a body that reached a track point or a section since its anchor
+        // takes its new quadratics there), and ĝ += ψ a / M.
+        for b in 0..self.on.len() {
+            if t1 >= self.on[b].until {
+                self.follow(b, t1);
+            }
+        }
+        for (next, coefficients) in self.psi_next.iter_mut().zip(&self.coefficients) {
+            for ((p, c), body) in next.iter_mut().zip(coefficients).zip(&self.on) {
+                let tau = t1 - body.anchor;
+                *p = c[0] + tau * (c[1] + tau * c[2]);
             }
         }
         for ((g, next), &inverse) in g1.iter_mut().zip(&self.psi_next).zip(&self.inverse) {
@@ -325,6 +378,7 @@ impl<'a> Bodies<'a> {
             }
         }
         self.coupling.iter_mut().for_each(|c| *c = 0.0);
+        let steps = &self.steps[self.current].1;
         for (g, group) in self.groups.iter().enumerate() {
             let (w, step) = (weights(group), &steps[g]);
             let beta = w[0] * step.g1[0] + w[1] * step.g1[1];
@@ -375,11 +429,12 @@ impl<'a> Bodies<'a> {
             axpy(q, column, &mut self.udd);
         }
         for (body, &udd) in self.on.iter_mut().zip(&self.udd) {
-            let (step, p) = (&steps[body.group], body.predicted);
+            let (step, p) = (&body.step, body.predicted);
             body.y = [p[0] - step.g1[0] * udd, p[1] - step.g1[1] * udd];
-            let peak = &mut self.peaks[body.id];
-            peak.peak_stroke = peak.peak_stroke.max(body.y[0].abs());
-            peak.peak_force = peak.peak_force.max(body.force().abs());
+            let force = body.force();
+            let peaks = &mut body.peaks;
+            peaks.peak_stroke = peaks.peak_stroke.max(body.y[0].abs());
+            peaks.peak_force = peaks.peak_force.max(force.abs());
         }
     }
 }

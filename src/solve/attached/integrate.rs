@@ -89,9 +89,7 @@ pub fn integrate(
             ($($s:literal)*) => {
                 match system.size() {
                     $($s => Stepper::<[f64; $s]>::new(system, &moving, forces, grid, cancel)
-                        .run(|kernel, histories, forces, first, steps| {
-                            kernel.advance(histories, forces, first, steps)
-                        }),)*
+                        .run(|kernel, x, histories, forces| kernel.advance(x, histories, forces)),)*
                     _ => Stepper::<Vec<f64>>::new(system, &moving, forces, grid, cancel)
                         .run(advance_any),
                 }
@@ -112,18 +110,24 @@ pub fn integrate(
         out[system.included[k]] = Some(response);
     }
     // Back to the orders given: oscillators of zero mass were left out, and stay at rest.
+    let mut fixed: Vec<Option<FixedResponse>> = (system.fixed.iter().zip(fixed)).fold(
+        vec![None; system.given],
+        |mut out, (f, response)| {
+            out[f.index] = Some(response);
+            out
+        },
+    );
     let nodes = grid.len();
-    let mut fixed_out: Vec<FixedResponse> = (0..system.given)
-        .map(|_| FixedResponse {
-            stroke: vec![0.0; nodes],
-            force: vec![0.0; nodes],
-            peak_stroke: 0.0,
-            peak_force: 0.0,
+    let fixed_out = (fixed.iter_mut())
+        .map(|f| {
+            f.take().unwrap_or_else(|| FixedResponse {
+                stroke: vec![0.0; nodes],
+                force: vec![0.0; nodes],
+                peak_stroke: 0.0,
+                peak_force: 0.0,
+            })
         })
         .collect();
-    for (f, response) in system.fixed.iter().zip(fixed) {
-        fixed_out[f.index] = response;
-    }
     let mut peaks = peaks.into_iter();
     let moving = (all.iter())
         .map(|m| {
@@ -171,8 +175,9 @@ type Run = (
 struct Stepper<'a, X> {
     system: &'a System<'a>,
     moving: &'a [&'a Moving],
-    /// The modal forces per included mode, per unit modal mass, at every node.
-    forces: Vec<Vec<f64>>,
+    /// The modal forces per included mode, per unit modal mass, node after node (m values
+    /// per node).
+    forces: Vec<f64>,
     grid: &'a TimeGrid,
     /// E, the rows of A for the modal accelerations.
     accel: DMatrix<f64>,
@@ -190,7 +195,7 @@ impl<'a, X: Vector> Stepper<'a, X> {
         grid: &'a TimeGrid,
         cancel: Option<&'a AtomicBool>,
     ) -> Self {
-        let forces = (system.included.iter())
+        let forces: Vec<Vec<f64>> = (system.included.iter())
             .map(|&j| {
                 let f = forces[j]
                     .take()
@@ -198,6 +203,9 @@ impl<'a, X: Vector> Stepper<'a, X> {
                 assert_eq!(f.len(), grid.len(), "one force value per node");
                 f
             })
+            .collect();
+        let forces = (0..grid.len())
+            .flat_map(|n| forces.iter().map(move |f| f[n]))
             .collect();
         Stepper {
             system,
@@ -212,24 +220,20 @@ impl<'a, X: Vector> Stepper<'a, X> {
     }
 
     /// The integration, or `None` once `cancel` is set.
-    fn run(
-        mut self,
-        advance: impl Fn(&Kernel<X>, Histories, &[Vec<f64>], usize, usize),
-    ) -> Option<Run> {
+    fn run(mut self, advance: impl Fn(&Kernel<X>, &mut X, Histories, &[f64])) -> Option<Run> {
         let system = self.system;
         let (m, s) = (system.m(), system.size());
         let times = &self.grid.times;
         let nodes = times.len();
-        // The state (per component) and the modal accelerations (per mode) at every node:
-        // everything recorded follows from them.
-        let histories =
-            |count: usize| -> Vec<Vec<f64>> { (0..count).map(|_| vec![0.0; nodes]).collect() };
-        let (mut states, mut accelerations) = (histories(s), histories(m));
+        // The state and the modal accelerations at every node, node after node: everything
+        // recorded follows from them.
+        let (mut states, mut accelerations) = (vec![0.0; nodes * s], vec![0.0; nodes * m]);
         let forces = &self.forces;
+        let at = |n: usize| &forces[n * m..(n + 1) * m];
         let mut x = X::zeros(s);
         // The forces just after the current node and at the end of the step, and the
         // accelerations just after the current node.
-        let mut g: Vec<f64> = forces.iter().map(|f| f[0]).collect();
+        let mut g: Vec<f64> = at(0).to_vec();
         let mut g1 = vec![0.0; m];
         let mut qdd = vec![0.0; m];
         let with_bodies = !self.moving.is_empty();
@@ -239,38 +243,39 @@ impl<'a, X: Vector> Stepper<'a, X> {
                 Kernel::new(&system.transition(h), accel)
             });
             let kernel = &self.kernels[k].1;
+            self.bodies.prepare(run.h);
             if run.first == 0 {
                 kernel.accelerations(&x, &g, &mut qdd);
-                for (a, &value) in accelerations.iter_mut().zip(&qdd) {
-                    a[0] = value;
-                }
+                accelerations[..m].copy_from_slice(&qdd);
                 self.bodies.join(0, times, &qdd);
             }
             if !with_bodies {
-                let histories = (&mut states[..], &mut accelerations[..]);
-                advance(kernel, histories, forces, run.first, run.steps);
+                let (first, last) = (run.first, run.first + run.steps);
+                let histories = (
+                    &mut states[(first + 1) * s..(last + 1) * s],
+                    &mut accelerations[(first + 1) * m..(last + 1) * m],
+                );
+                advance(
+                    kernel,
+                    &mut x,
+                    histories,
+                    &forces[first * m..(last + 1) * m],
+                );
                 continue;
             }
-            self.bodies.prepare(run.h);
             for n in run.first..run.first + run.steps {
                 if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                     return None;
                 }
                 let mut next = kernel.base(&x, &g);
-                for (g1, force) in g1.iter_mut().zip(forces) {
-                    *g1 = force[n + 1];
-                }
+                g1.copy_from_slice(at(n + 1));
                 if !self.bodies.is_empty() {
                     (self.bodies).step((times[n + 1], run.h), kernel, &next, &mut g1);
                 }
                 kernel.finish(&g1, &mut next);
                 kernel.accelerations(&next, &g1, &mut qdd);
-                for (history, &value) in states.iter_mut().zip(next.slice()) {
-                    history[n + 1] = value;
-                }
-                for (history, &value) in accelerations.iter_mut().zip(&qdd) {
-                    history[n + 1] = value;
-                }
+                states[(n + 1) * s..(n + 2) * s].copy_from_slice(next.slice());
+                accelerations[(n + 1) * m..(n + 2) * m].copy_from_slice(&qdd);
                 x = next;
                 g.copy_from_slice(&g1);
                 if self.bodies.leave(n + 1, times, &mut g) {
@@ -281,36 +286,33 @@ impl<'a, X: Vector> Stepper<'a, X> {
             }
         }
         let occupants = self.bodies.occupants(times);
-        let (modal, fixed) = record(system, states, accelerations, times);
-        Some((modal, fixed, self.bodies.peaks, occupants))
+        let (modal, fixed) = record(system, &states, &accelerations, times);
+        Some((modal, fixed, self.bodies.into_peaks(), occupants))
     }
 }
 
-/// The state and acceleration histories being written.
-type Histories<'h> = (&'h mut [Vec<f64>], &'h mut [Vec<f64>]);
+/// The state and acceleration histories of a run's nodes after its first, node after node.
+type Histories<'h> = (&'h mut [f64], &'h mut [f64]);
 
 /// [`Kernel::advance`] for states of any size.
 fn advance_any(
     kernel: &Kernel<Vec<f64>>,
+    x: &mut Vec<f64>,
     (states, accelerations): Histories,
-    forces: &[Vec<f64>],
-    first: usize,
-    steps: usize,
+    forces: &[f64],
 ) {
-    let at =
-        |histories: &[Vec<f64>], n: usize| -> Vec<f64> { histories.iter().map(|h| h[n]).collect() };
-    let mut qdd = vec![0.0; forces.len()];
-    for n in first..first + steps {
-        let mut next = kernel.base(&at(states, n), &at(forces, n));
-        let g1 = at(forces, n + 1);
-        kernel.finish(&g1, &mut next);
-        kernel.accelerations(&next, &g1, &mut qdd);
-        for (history, &value) in states.iter_mut().zip(&next) {
-            history[n + 1] = value;
-        }
-        for (history, &value) in accelerations.iter_mut().zip(&qdd) {
-            history[n + 1] = value;
-        }
+    let (m, s) = (kernel.modes(), x.len());
+    let nodes = (states.chunks_exact_mut(s))
+        .zip(accelerations.chunks_exact_mut(m))
+        // (With no modes, m = 0, there are no forces and the state stays at rest.)
+        .zip(forces.windows(2 * m.max(1)).step_by(m.max(1)));
+    for ((state, acceleration), pair) in nodes {
+        let (now, then) = pair.split_at(m);
+        let mut next = kernel.base(x, now);
+        kernel.finish(then, &mut next);
+        kernel.accelerations(&next, then, acceleration);
+        state.copy_from_slice(&next);
+        *x = next;
     }
 }
 
@@ -328,14 +330,26 @@ pub(super) fn cached<T>(cache: &mut Vec<(u64, T)>, h: f64, make: impl FnOnce(f64
 }
 
 /// The modal responses and the fixed oscillators' from the state and the modal accelerations
-/// at every node (one history per state component and per mode), by passes over histories.
+/// at every node (node after node), by passes over histories.
 fn record(
     system: &System,
-    mut x: Vec<Vec<f64>>,
-    accelerations: Vec<Vec<f64>>,
+    states: &[f64],
+    accelerations: &[f64],
     times: &[f64],
 ) -> (Vec<ModalResponse>, Vec<FixedResponse>) {
     let (m, dofs) = (system.m(), system.dofs());
+    // One history per state component and per mode.
+    let histories = |flat: &[f64], count: usize| -> Vec<Vec<f64>> {
+        let mut out = vec![vec![0.0; times.len()]; count];
+        for (n, values) in flat.chunks_exact(count).enumerate() {
+            for (history, &value) in out.iter_mut().zip(values) {
+                history[n] = value;
+            }
+        }
+        out
+    };
+    let mut x = histories(states, system.size());
+    let accelerations = histories(accelerations, m);
     let fixed = (system.fixed.iter().enumerate())
         .map(|(i, fixed)| {
             let (osc, psi) = (&fixed.oscillator, &fixed.shape);

@@ -88,6 +88,11 @@ impl<X: Vector> Kernel<X> {
         }
     }
 
+    /// Number of modes m.
+    pub fn modes(&self) -> usize {
+        self.g0.len()
+    }
+
     /// Φ x + Γ₀ g: the end of the step before the forces there.
     #[inline]
     pub fn base(&self, x: &X, g: &[f64]) -> X {
@@ -124,39 +129,41 @@ impl<X: Vector> Kernel<X> {
 }
 
 impl<const S: usize> Kernel<[f64; S]> {
-    /// Carries the state and acceleration histories (one per state component and per mode)
-    /// from node `first` through the `steps` steps after it under the modal forces `forces`
-    /// (one history per mode): the loop of a run without bodies, whole in registers.
+    /// Carries the state `x` through the steps of a run under the modal forces `forces` (m
+    /// values per node, from the run's first node to its last), writing the state and the
+    /// modal accelerations at each node after the first to `states` and `accelerations` (S
+    /// and m values per node): the loop of a run without bodies, whole in registers.
     pub fn advance(
         &self,
-        (states, accelerations): (&mut [Vec<f64>], &mut [Vec<f64>]),
-        forces: &[Vec<f64>],
-        first: usize,
-        steps: usize,
+        x: &mut [f64; S],
+        (states, accelerations): (&mut [f64], &mut [f64]),
+        forces: &[f64],
     ) {
+        let m = self.modes();
         let phi: [[f64; S]; S] = self.phi[..S].try_into().expect("S columns");
-        let states: &mut [Vec<f64>; S] = states.try_into().expect("S histories");
-        let mut x: [f64; S] = std::array::from_fn(|c| states[c][first]);
-        for n in first..first + steps {
+        let nodes = (states.chunks_exact_mut(S))
+            .zip(accelerations.chunks_exact_mut(m))
+            // (With no modes, m = 0, there are no forces and the state stays at rest.)
+            .zip(forces.windows(2 * m.max(1)).step_by(m.max(1)));
+        for ((state, acceleration), pair) in nodes {
+            let (now, then) = pair.split_at(m);
             let mut next = [0.0; S];
-            for (column, &xc) in phi.iter().zip(&x) {
+            for (column, &xc) in phi.iter().zip(x.iter()) {
                 for (o, p) in next.iter_mut().zip(column) {
                     *o += p * xc;
                 }
             }
-            for ((g0, g1), force) in self.g0.iter().zip(&self.g1).zip(forces) {
-                let (now, then) = (force[n], force[n + 1]);
+            for ((g0, g1), (&now, &then)) in self.g0.iter().zip(&self.g1).zip(now.iter().zip(then))
+            {
                 for ((o, a), b) in next.iter_mut().zip(g0).zip(g1) {
                     *o += a * now + b * then;
                 }
             }
-            for (history, &value) in states.iter_mut().zip(&next) {
-                history[n + 1] = value;
+            state.copy_from_slice(&next);
+            for ((out, e), &force) in acceleration.iter_mut().zip(&self.accel).zip(then) {
+                *out = force + (0..S).map(|c| e[c] * next[c]).sum::<f64>();
             }
-            for ((history, e), force) in accelerations.iter_mut().zip(&self.accel).zip(forces) {
-                history[n + 1] = force[n + 1] + (0..S).map(|c| e[c] * next[c]).sum::<f64>();
-            }
-            x = next;
+            *x = next;
         }
     }
 }

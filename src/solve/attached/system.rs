@@ -202,6 +202,70 @@ impl<'a> System<'a> {
         self.shape_between(self.segment_near(at.station, hint), at.lateral, out);
     }
 
+    /// The shapes under a body at `at` moving at `rate` (d station/dt, d lateral/dt, m/s), as
+    /// quadratics in the time τ from now: ψ_j(τ) = c₀ + c₁ τ + c₂ τ² in `out`, c₀ being
+    /// [`Self::shape_near`]'s value. Returns how long they hold, s: until the body reaches
+    /// the next section, between which φ_w and φ_θ are linear in station (so ψ = φ_w + y φ_θ
+    /// is quadratic in time). `hint` is [`Self::segment_near`]'s.
+    pub fn moving_shape(
+        &self,
+        at: Place,
+        rate: [f64; 2],
+        hint: &mut usize,
+        out: &mut [[f64; 3]],
+    ) -> f64 {
+        let here = self.segment_near(at.station, hint);
+        let (s, [v, vy]) = (at.station, rate);
+        let stations = &self.stations;
+        let last = stations.len() - 1;
+        // The segment the body moves through from here, and the time until it leaves it;
+        // off the deck's ends the shapes are held at the end section's.
+        let (ahead, lasts) = if v > 0.0 {
+            if s < stations[0] {
+                (None, (stations[0] - s) / v)
+            } else if here.section < last {
+                let k = here.section;
+                (Some(k), (stations[k + 1] - s) / v)
+            } else {
+                (None, f64::INFINITY)
+            }
+        } else if v < 0.0 {
+            if s > stations[last] {
+                (None, (s - stations[last]) / -v)
+            } else if s <= stations[0] {
+                (None, f64::INFINITY)
+            } else {
+                let k = if here.t == 0.0 {
+                    here.section - 1
+                } else {
+                    here.section
+                };
+                (Some(k), (s - stations[k]) / -v)
+            }
+        } else {
+            (None, f64::INFINITY)
+        };
+        let m = self.m();
+        for (j, c) in out.iter_mut().enumerate() {
+            let [w0, t0] = self.shapes[here.section * m + j];
+            let (w, theta) = if here.t == 0.0 {
+                (w0, t0)
+            } else {
+                let [w1, t1] = self.shapes[(here.section + 1) * m + j];
+                (w0 + here.t * (w1 - w0), t0 + here.t * (t1 - t0))
+            };
+            // d/dt of φ_w and φ_θ along the segment ahead.
+            let [dw, dtheta] = ahead.map_or([0.0; 2], |k| {
+                let ([w0, t0], [w1, t1]) = (self.shapes[k * m + j], self.shapes[(k + 1) * m + j]);
+                let length = stations[k + 1] - stations[k];
+                [v * (w1 - w0) / length, v * (t1 - t0) / length]
+            });
+            let y = at.lateral;
+            *c = [w + y * theta, dw + y * dtheta + vy * theta, vy * dtheta];
+        }
+        lasts
+    }
+
     /// ψ of included mode `j` at weight `t` between section `section` and the next, `lateral`
     /// from G.
     #[inline]

@@ -74,6 +74,28 @@ impl Track {
         self.points[self.points.len() - 1].time
     }
 
+    /// The place at `time` as [`Self::at`] gives it, with its rate of change (d station/dt,
+    /// d lateral/dt, m/s) and the time until which that rate holds: the track's next point,
+    /// or for ever after its last (where the place is held).
+    #[inline]
+    pub fn motion(&self, time: f64, cursor: &mut usize) -> (Place, [f64; 2], f64) {
+        let place = self.at(time, cursor);
+        let p = &self.points;
+        let a = p[*cursor];
+        match p.get(*cursor + 1) {
+            _ if time < a.time => (place, [0.0; 2], a.time),
+            Some(b) => {
+                let span = b.time - a.time;
+                let rate = [
+                    (b.station - a.station) / span,
+                    (b.lateral - a.lateral) / span,
+                ];
+                (place, rate, b.time)
+            }
+            None => (place, [0.0; 2], f64::INFINITY),
+        }
+    }
+
     /// The place at `time` (clamped to the track), searching on from `cursor`, the index of
     /// the segment the previous call found (times asked in increasing order cost O(1)).
     #[inline]
