@@ -4,9 +4,10 @@
 //! - `crowd structure/1.0 ped/m², footfalls only`: the structural part of one crowd job at
 //!   1.0 ped/m² (the footfalls of one realisation, 120 s window), as the crowd study runs it.
 //! - `crowd structure/1.0 ped/m², with interaction`: the same with every pedestrian's body
-//!   attached (human–structure interaction). The bodies walk straight tracks at speeds drawn
-//!   like the crowd's (the simulator does not return trajectories yet), one track per pass over
-//!   the deck, so their number and their moves are those of the crowd.
+//!   attached (human–structure interaction). Here the bodies walk straight tracks at speeds
+//!   drawn like the crowd's, one track per pass over the deck, so their number and their moves
+//!   are those of the crowd; the whole job with the bodies following the simulated heel
+//!   strikes is `crowd`'s `crowd_job/bumerang_1.0, interaction`.
 //! - `bodies/N`: 10 s of the structure with N moving bodies and no footfalls: the cost per
 //!   step of N moving oscillators (per body-step: median / (N × steps)).
 //!
