@@ -855,3 +855,79 @@ fn integrate_one(osc: sdof::Oscillator, grid: &TimeGrid, force: Vec<f64>) -> sdo
     let mut responses = sdof::integrate_all(osc, grid, vec![force], &mut StepCache::default());
     responses.pop().expect("one response per force")
 }
+
+/// A moving body's shapes as quadratics in time are the shapes at the places it passes, up to
+/// the segment's end that `moving_shape` says they hold until, forwards, backwards, across
+/// the deck and off its ends.
+#[test]
+fn a_moving_body_s_quadratic_shapes_are_the_shapes_where_it_walks() {
+    let (deck, m1) = span(0.005, 0.1);
+    let mut m2 = sine_mode(&deck, 7.1, 0.01, -0.2);
+    // A second, antisymmetric mode, so the shapes are not all alike.
+    for (k, s) in deck.sections.iter().enumerate() {
+        let x = s.station / 40.0;
+        m2.phi_w[k] = (TAU * x).sin();
+        m2.phi_theta[k] = 0.05 * (TAU * x).cos();
+    }
+    let modes = [m1, m2];
+    let system = System::new(Framework::Coupled, &deck, &modes, &[]);
+    for (start, rate) in [
+        (
+            Place {
+                station: 3.3,
+                lateral: -0.4,
+            },
+            [1.31, 0.02],
+        ),
+        (
+            Place {
+                station: 20.0,
+                lateral: 1.1,
+            },
+            [-1.2, -0.05],
+        ),
+        (
+            Place {
+                station: 38.7,
+                lateral: 0.0,
+            },
+            [1.5, 0.0],
+        ),
+        (
+            Place {
+                station: -0.8,
+                lateral: 0.3,
+            },
+            [1.0, 0.0],
+        ),
+        (
+            Place {
+                station: 40.0,
+                lateral: 0.3,
+            },
+            [0.0, 0.1],
+        ),
+    ] {
+        let mut hint = 0;
+        let mut quadratic = vec![[0.0; 3]; modes.len()];
+        let holds = system.moving_shape(start, rate, &mut hint, &mut quadratic);
+        assert!(holds > 0.0, "{start:?}");
+        let span = holds.min(5.0);
+        for i in 0..=16 {
+            let tau = span * i as f64 / 16.0;
+            let place = Place {
+                station: start.station + rate[0] * tau,
+                lateral: start.lateral + rate[1] * tau,
+            };
+            let want = system.shape_at(place);
+            for (j, c) in quadratic.iter().enumerate() {
+                let got = c[0] + c[1] * tau + c[2] * tau * tau;
+                assert!(
+                    (got - want[j]).abs() <= 1e-12 * (1.0 + want[j].abs()),
+                    "from {start:?} at τ = {tau}: mode {j} {got} against {}",
+                    want[j]
+                );
+            }
+        }
+    }
+}
