@@ -66,10 +66,15 @@
 //! results carry per mode and framework. [`jobs::frequency_responses`] gives the
 //! structure's frequency-response functions with and without the dampers ([`System::frf`]).
 //!
-//! **Cost.** One damper costs about twice the crossing without it (both frameworks, the
-//! damper's stroke and force included); a moving body about 25 ns a step and a framework,
-//! so that a 1 ped/m² crowd (264 bodies on the Bumerang-like deck, 120 s) adds some 0.3 s to
-//! its realisation. See `benches/walker.rs` and `benches/attached.rs`.
+//! **Cost** (criterion medians on the 2-core machine, `benches/walker.rs`, `benches/crowd.rs`).
+//! One damper makes a walker's crossing about three times as dear as with nothing attached
+//! (0.89 ms against 0.29 ms, both frameworks, the damper's stroke and force included): each
+//! framework's state grows from one mode's two components to four, and every step is a
+//! dense product with the transition matrix. A moving body costs about 96 instructions a step
+//! and a framework (its shapes are quadratics in time between track points and sections,
+//! [`System::moving_shape`]), so that a 1 ped/m² crowd job (264 bodies on the Bumerang-like
+//! deck, 20 s + 120 s, Social Force included) takes 0.63 s with interaction against 0.38 s
+//! without.
 //!
 //! **Effective frequency and damping** are the eigenvalues of the occupied system (modes,
 //! dampers and the bodies frozen at their time-averaged modal mass), not a half-power
