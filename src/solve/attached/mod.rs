@@ -108,7 +108,7 @@ use crate::solve::modal::{Frameworks, modal_forces};
 use human::WalkingHuman;
 
 pub use integrate::{FixedResponse, MovingPeaks, Oscillators, integrate};
-pub use system::{FixedAt, Framework, System, SystemMode, dominant};
+pub use system::{FixedAt, Framework, System, SystemMode, dominant, first_order};
 pub use track::{Track, TrackPoint};
 
 /// Why the factor method is left out when oscillators are attached.

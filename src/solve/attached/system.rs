@@ -302,47 +302,16 @@ impl<'a> System<'a> {
 
     /// A = [[0, I], [−M⁻¹K, −M⁻¹C]].
     fn first_order(&self) -> DMatrix<f64> {
-        let (m, n) = (self.m(), self.dofs());
-        let mut k = DMatrix::zeros(n, n);
-        let mut c = DMatrix::zeros(n, n);
-        let mut mass = vec![0.0; n];
-        for j in 0..m {
-            let (omega, xi) = (self.mode(j).omega(), self.mode(j).damping);
-            mass[j] = self.masses[j];
-            k[(j, j)] = self.masses[j] * omega * omega;
-            c[(j, j)] = 2.0 * xi * omega * self.masses[j];
-        }
-        for (
-            i,
-            FixedAt {
-                oscillator: osc,
-                shape: psi,
-                ..
-            },
-        ) in self.fixed.iter().enumerate()
-        {
-            let d = m + i;
-            mass[d] = osc.mass;
-            for (matrix, value) in [(&mut k, osc.stiffness()), (&mut c, osc.dashpot())] {
-                matrix[(d, d)] += value;
-                for j in 0..m {
-                    matrix[(j, d)] -= value * psi[j];
-                    matrix[(d, j)] -= value * psi[j];
-                    for l in 0..m {
-                        matrix[(j, l)] += value * psi[j] * psi[l];
-                    }
-                }
-            }
-        }
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for r in 0..n {
-            a[(r, n + r)] = 1.0;
-            for col in 0..n {
-                a[(n + r, col)] = -k[(r, col)] / mass[r];
-                a[(n + r, n + col)] = -c[(r, col)] / mass[r];
-            }
-        }
-        a
+        let modes: Vec<(f64, f64, f64)> = (0..self.m())
+            .map(|j| (self.masses[j], self.mode(j).omega(), self.mode(j).damping))
+            .collect();
+        let fixed: Vec<(f64, f64, f64, &[f64])> = (self.fixed.iter())
+            .map(|f| {
+                let osc = &f.oscillator;
+                (osc.mass, osc.stiffness(), osc.dashpot(), &f.shape[..])
+            })
+            .collect();
+        first_order(&modes, &fixed)
     }
 
     /// The exact transition over a step of length `h` in the relative coordinates x' = T x
@@ -497,6 +466,48 @@ impl<'a> System<'a> {
             })
             .collect()
     }
+}
+
+/// A = [[0, I], [−M⁻¹K, −M⁻¹C]] of `modes` (modal mass, ω, ξ) with spring-mass oscillators
+/// fixed to them (mass, stiffness, dashpot, and ψ_j of each mode at the oscillator's place):
+/// the degrees of freedom are the modal coordinates, then each oscillator's displacement, the
+/// spring and the dashpot acting on the relative motion u − Σ ψ_j q_j.
+pub fn first_order(
+    modes: &[(f64, f64, f64)],
+    oscillators: &[(f64, f64, f64, &[f64])],
+) -> DMatrix<f64> {
+    let (m, n) = (modes.len(), modes.len() + oscillators.len());
+    let mut k = DMatrix::zeros(n, n);
+    let mut c = DMatrix::zeros(n, n);
+    let mut mass = vec![0.0; n];
+    for (j, &(modal_mass, omega, xi)) in modes.iter().enumerate() {
+        mass[j] = modal_mass;
+        k[(j, j)] = modal_mass * omega * omega;
+        c[(j, j)] = 2.0 * xi * omega * modal_mass;
+    }
+    for (i, &(osc_mass, stiffness, dashpot, psi)) in oscillators.iter().enumerate() {
+        let d = m + i;
+        mass[d] = osc_mass;
+        for (matrix, value) in [(&mut k, stiffness), (&mut c, dashpot)] {
+            matrix[(d, d)] += value;
+            for j in 0..m {
+                matrix[(j, d)] -= value * psi[j];
+                matrix[(d, j)] -= value * psi[j];
+                for l in 0..m {
+                    matrix[(j, l)] += value * psi[j] * psi[l];
+                }
+            }
+        }
+    }
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    for r in 0..n {
+        a[(r, n + r)] = 1.0;
+        for col in 0..n {
+            a[(n + r, col)] = -k[(r, col)] / mass[r];
+            a[(n + r, n + col)] = -c[(r, col)] / mass[r];
+        }
+    }
+    a
 }
 
 /// The exact transition of ẋ = A x + B g over a step `h` for g linear within it:

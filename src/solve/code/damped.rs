@@ -48,7 +48,7 @@
 //! golden-section search to 10⁻¹⁰ of the frequency (a relative error of the peak below
 //! 10⁻¹³ for a half-power width above 10⁻³ of it).
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::Complex;
 
 use super::{Context, Framework};
 use crate::solve::attached::{self, Fixed};
@@ -157,37 +157,13 @@ impl Structure {
 
     /// The poles of the first-order system [[0, I], [−M⁻¹K, −M⁻¹C]] with Im λ > 0.
     fn poles(&self) -> Vec<(f64, f64)> {
-        let (m, n) = (self.modes.len(), self.modes.len() + self.dampers.len());
-        let mut k = DMatrix::zeros(n, n);
-        let mut c = DMatrix::zeros(n, n);
-        let mut mass = vec![0.0; n];
-        for (j, dof) in self.modes.iter().enumerate() {
-            mass[j] = dof.mass;
-            k[(j, j)] = dof.mass * dof.omega * dof.omega;
-            c[(j, j)] = 2.0 * dof.damping * dof.omega * dof.mass;
-        }
-        for (i, d) in self.dampers.iter().enumerate() {
-            let r = m + i;
-            mass[r] = d.mass;
-            for (matrix, value) in [(&mut k, d.stiffness), (&mut c, d.dashpot)] {
-                matrix[(r, r)] += value;
-                for j in 0..m {
-                    matrix[(j, r)] -= value * d.shape[j];
-                    matrix[(r, j)] -= value * d.shape[j];
-                    for l in 0..m {
-                        matrix[(j, l)] += value * d.shape[j] * d.shape[l];
-                    }
-                }
-            }
-        }
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for r in 0..n {
-            a[(r, n + r)] = 1.0;
-            for col in 0..n {
-                a[(n + r, col)] = -k[(r, col)] / mass[r];
-                a[(n + r, n + col)] = -c[(r, col)] / mass[r];
-            }
-        }
+        let modes: Vec<(f64, f64, f64)> = (self.modes.iter())
+            .map(|dof| (dof.mass, dof.omega, dof.damping))
+            .collect();
+        let dampers: Vec<(f64, f64, f64, &[f64])> = (self.dampers.iter())
+            .map(|d| (d.mass, d.stiffness, d.dashpot, &d.shape[..]))
+            .collect();
+        let a = attached::first_order(&modes, &dampers);
         (a.complex_eigenvalues().iter())
             .filter(|l| l.im > 0.0)
             .map(|l| (l.im, l.re.abs().max(1e-9 * l.im)))
