@@ -99,21 +99,23 @@ fn request(text: &str, which: usize, at: usize) -> Value {
     p
 }
 
-/// `code@start-end` of each diagnostic `fbs check` gives a text held in memory.
+/// `code@start-end` of each diagnostic `fbs check` gives a text held in memory: its errors,
+/// or, for a valid text, its warnings (an edit can make a valid file implausible, `0.1` → `01`
+/// in a φ_θ column); notes are `fbs check`'s, not the editor's.
 fn expected(text: &str) -> Vec<String> {
+    let shown = |d: &fbs::diag::Diagnostic| {
+        let p = |o: u32| {
+            let v = position(text, o as usize);
+            format!("{}:{}", v["line"], v["character"])
+        };
+        format!("{}@{}-{}", d.code.id(), p(d.span.start), p(d.span.end))
+    };
     match fbs::check(fbs::source::Sources::in_memory("edit.fbs", text)) {
-        Ok(_) => Vec::new(),
-        Err(f) => f
-            .diagnostics
-            .iter()
-            .map(|d| {
-                let p = |o: u32| {
-                    let v = position(text, o as usize);
-                    format!("{}:{}", v["line"], v["character"])
-                };
-                format!("{}@{}-{}", d.code.id(), p(d.span.start), p(d.span.end))
-            })
+        Ok(checked) => (checked.warnings.iter())
+            .filter(|d| d.severity == fbs::diag::Severity::Warning)
+            .map(shown)
             .collect(),
+        Err(f) => f.diagnostics.iter().map(shown).collect(),
     }
 }
 
