@@ -159,14 +159,7 @@ pub fn codes(report: &Report) -> Option<Comparison> {
                 .and_then(|p| p.forcing_hz);
             let strokes = line.map_or(String::new(), |l| {
                 (l.dampers.iter())
-                    .map(|d| {
-                        format!(
-                            "{} {} mm, {} N",
-                            d.name,
-                            sig(1000.0 * d.stroke_m, DIGITS),
-                            sig(d.force_n, DIGITS)
-                        )
-                    })
+                    .map(|d| stroke_and_force(&d.name, d.stroke_m, d.force_n))
                     .collect::<Vec<_>>()
                     .join("; ")
             });
@@ -375,14 +368,16 @@ fn oscillators<V>(
 ) -> String {
     (dampers.iter().chain(bodies))
         .filter(|o| o.method == method)
-        .map(|o| {
-            format!(
-                "{} {} mm, {} N",
-                o.name,
-                sig(1000.0 * value(&o.stroke_m), DIGITS),
-                sig(value(&o.force_n), DIGITS)
-            )
-        })
+        .map(|o| stroke_and_force(&o.name, value(&o.stroke_m), value(&o.force_n)))
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// `tmd 4.1 mm, 52 N`: an oscillator's stroke (m, shown in mm) and force.
+fn stroke_and_force(name: &str, stroke_m: f64, force_n: f64) -> String {
+    format!(
+        "{name} {} mm, {} N",
+        sig(1000.0 * stroke_m, DIGITS),
+        sig(force_n, DIGITS)
+    )
 }
