@@ -128,6 +128,9 @@ pub enum Code {
     Uncalibrated,
     /// W110: a walking body's frequency, damping or mass outside its model's range of validity.
     BodyModel,
+    /// W111: `comparison off` in a scenario with no damper of mass and no `interaction`:
+    /// there is nothing to compare.
+    NothingToCompare,
     /// E180: a scenario whose estimated work or memory exceeds the budget.
     OverBudget,
     /// E181: `fbs run --trace` names a density or run that the scenario's crowds do not have.
@@ -147,7 +150,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 62] = [
+    pub const ALL: [Code; 63] = [
         Code::Syntax,
         Code::UnterminatedString,
         Code::Unreadable,
@@ -202,6 +205,7 @@ impl Code {
         Code::ShapeScales,
         Code::Uncalibrated,
         Code::BodyModel,
+        Code::NothingToCompare,
         Code::OverBudget,
         Code::NoTrace,
         Code::DefaultMethods,
@@ -269,6 +273,7 @@ impl Code {
             Code::ShapeScales => "W108",
             Code::Uncalibrated => "W109",
             Code::BodyModel => "W110",
+            Code::NothingToCompare => "W111",
             Code::OverBudget => "E180",
             Code::NoTrace => "E181",
             Code::DefaultMethods => "N100",

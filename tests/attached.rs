@@ -6,6 +6,9 @@ use fbs::diag::Warned;
 use fbs::model::{Checked, LoadCase, Scenario, WalkingModel};
 use fbs::source::Sources;
 
+#[path = "support/walkers.rs"]
+mod walkers;
+
 /// The Bumerang-like example with `extra` items added before its load cases.
 fn bumerang_with(extra: &str) -> Checked<Scenario> {
     let text = include_str!("../scenarios/bumerang-synthetic.fbs");
@@ -110,7 +113,14 @@ fn dampers_and_interaction_format_in_the_canonical_layout() {
 
 /// The example with a damper and interaction, cut to a short crowd at one density.
 fn short_example() -> Warned<Loaded> {
+    short_example_with("")
+}
+
+/// [`short_example`] with `analysis` added to its analysis block.
+fn short_example_with(analysis: &str) -> Warned<Loaded> {
+    let response = "response at S22 points A, G, C";
     let text = include_str!("../scenarios/bumerang-tmd.fbs")
+        .replace(response, &format!("{response}\n  {analysis}"))
         .replace("density 0.7, 1.1 ped/m^2", "density 0.7 ped/m^2")
         .replace("duration 120 s", "duration 15 s\n  warmup 10 s")
         .replace("runs 150", "runs 3");
@@ -155,15 +165,9 @@ fn crowds_with_bodies_and_a_damper_report_the_same_on_any_number_of_threads() {
 
 #[test]
 fn the_den_hartog_damper_brings_the_resonant_walker_within_setra_maximum_comfort() {
-    let scenario = short_example().output.scenario;
-    let jobs: Vec<_> = fbs::plan::plan(&scenario)
-        .into_iter()
-        .filter(|j| matches!(j, fbs::plan::Job::Walker(_)))
-        .collect();
-    let results = fbs::solve::run(&scenario, &jobs).expect("solves");
-    let [fbs::solve::JobResult::Walker(w)] = &results[..] else {
-        panic!("one walker")
-    };
+    let loaded = short_example();
+    let scenario = &loaded.scenario;
+    let w = walker(&loaded);
     let a = w.attached.as_ref().expect("a damper is attached");
     let peak_at_c = |results: &[fbs::solve::results::MethodResult<f64>]| {
         let coupled = results
@@ -172,7 +176,10 @@ fn the_den_hartog_damper_brings_the_resonant_walker_within_setra_maximum_comfort
             .unwrap();
         coupled.points[2].metrics.unwrap().peak_accel
     };
-    let (without, with) = (peak_at_c(&a.without), peak_at_c(&w.analysed.results));
+    let (without, with) = (
+        peak_at_c(a.without.as_deref().expect("compared")),
+        peak_at_c(&w.analysed.results),
+    );
     assert!(
         without > 0.5,
         "fails Sétra's maximum comfort without: {without}"
@@ -190,4 +197,108 @@ fn the_den_hartog_damper_brings_the_resonant_walker_within_setra_maximum_comfort
     let k = d.mass * (std::f64::consts::TAU * d.frequency).powi(2);
     let coupled = &a.dampers[1].peaks;
     assert!(coupled.force > 0.5 * k * coupled.stroke && coupled.force < 2.0 * k * coupled.stroke);
+}
+
+/// The one walker job of `loaded`, solved.
+fn walker(loaded: &Warned<Loaded>) -> fbs::solve::results::WalkerResult {
+    let [w] = &walkers::solve(&loaded.scenario)[..] else {
+        panic!("one walker")
+    };
+    w.clone()
+}
+
+#[test]
+fn comparison_off_gives_the_same_walker_with_the_damper_bit_for_bit_and_no_bare_run() {
+    let on = walker(&short_example());
+    let off = walker(&short_example_with("comparison off"));
+    // The response with the damper, the damper's stroke and force: the same bits.
+    assert_eq!(on.analysed, off.analysed);
+    assert_eq!(on.profiles, off.profiles);
+    let (a_on, a_off) = (on.attached.unwrap(), off.attached.unwrap());
+    assert_eq!(a_on.dampers, a_off.dampers);
+    assert!(a_on.dampers.iter().all(|d| d.peaks.stroke > 0.0));
+    assert_eq!(a_on.factors_dropped, a_off.factors_dropped);
+    // The bare crossing ran with the comparison only: its coupled peak at C is another number.
+    let bare = a_on.without.expect("compared");
+    assert!(a_off.without.is_none());
+    let coupled_c = |results: &[fbs::solve::results::MethodResult<f64>]| {
+        let r = (results.iter())
+            .find(|r| r.method == fbs::model::Method::Coupled)
+            .unwrap();
+        r.points[2].metrics.unwrap().peak_accel
+    };
+    assert!(coupled_c(&bare) > 4.0 * coupled_c(&off.analysed.results));
+    // `comparison on` is the default, written or not.
+    assert_eq!(
+        walker(&short_example_with("comparison on")),
+        walker(&short_example())
+    );
+}
+
+#[test]
+fn without_the_comparison_every_report_shows_the_responses_with_the_oscillators_alone() {
+    let loaded = short_example_with("comparison off");
+    let layers = [fbs::pipeline::scenario_layer(&loaded.scenario.rules)];
+    let report = fbs::pipeline::run("short", &loaded, &layers, Default::default()).expect("solves");
+    let json: serde_json::Value = serde_json::from_str(&fbs::report::json(&report)).unwrap();
+    let said = json["comparison_not_run"].as_str().expect("said once");
+    assert!(said.contains("`comparison off`"), "{said}");
+    let cases = json["cases"].as_array().unwrap();
+    let walker = cases.iter().find(|c| c["kind"] == "pedestrian").unwrap();
+    let crowd = cases.iter().find(|c| c["kind"] == "crowd").unwrap();
+    for attached in [&walker["attached"], &crowd["densities"][0]["attached"]] {
+        assert!(
+            attached.is_object() && attached.get("without").is_none(),
+            "{attached}"
+        );
+        assert!(!attached["dampers"].as_array().unwrap().is_empty());
+    }
+    assert_eq!(
+        crowd["densities"][0]["attached"]["bodies"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+    // The frequency response has the damped curve only.
+    assert!(
+        report
+            .frf
+            .iter()
+            .all(|f| f.without.is_none() && !f.with.is_empty())
+    );
+    for format in [
+        fbs::report::Format::Text,
+        fbs::report::Format::Markdown,
+        fbs::report::Format::Html,
+    ] {
+        let page = fbs::report::render(&report, format, false);
+        assert_eq!(
+            page.matches("`comparison off` in the").count(),
+            1,
+            "{format:?}"
+        );
+        assert!(page.contains("walkers with dampers / interaction, at the point"));
+        assert!(
+            !page.contains("with and without dampers / interaction"),
+            "{format:?}"
+        );
+    }
+    let html = fbs::report::render(&report, fbs::report::Format::Html, false);
+    assert!(html.contains("with the dampers (the bare structure's is not computed"));
+    assert!(!html.contains("without dampers"));
+}
+
+#[test]
+fn comparison_formats_in_the_canonical_layout() {
+    let text = "analysis {method bending\n comparison   off  }\n";
+    let formatted = fbs::syntax::fmt::format_source(text).expect("parses");
+    assert_eq!(
+        formatted,
+        "analysis {\n  method bending\n  comparison off\n}\n"
+    );
+    assert_eq!(
+        fbs::syntax::fmt::format_source(&formatted).unwrap(),
+        formatted
+    );
 }

@@ -1,19 +1,15 @@
 //! The paper's Table 3 on the Bumerang-like example, through the real front end.
 
 use fbs::model::Method;
-use fbs::solve::JobResult;
+
+#[path = "support/walkers.rs"]
+mod walkers;
 
 #[test]
 fn bumerang_walkers_match_table_3_within_one_percent() {
     let loaded = fbs::load(std::path::Path::new("scenarios/bumerang-synthetic.fbs"))
         .unwrap_or_else(|f| panic!("{}", f.render(fbs::diag::Style::Plain)));
-    let scenario = &loaded.scenario;
-    // The walkers only: the crowd study is the crowd tests' business.
-    let jobs: Vec<_> = fbs::plan::plan(scenario)
-        .into_iter()
-        .filter(|j| matches!(j, fbs::plan::Job::Walker(_)))
-        .collect();
-    let results = fbs::solve::run(scenario, &jobs).expect("solves");
+    let results = walkers::solve(&loaded.scenario);
     // (case, coupled peak at C, bending-only peak at G), m/s², Table 3.
     let table_3 = [
         ("subject_50", 0.0406, 0.0183),
@@ -21,12 +17,8 @@ fn bumerang_walkers_match_table_3_within_one_percent() {
         ("subject_75", 0.0609, 0.0274),
     ];
     for (case, coupled_c, bending_g) in table_3 {
-        let walker = results
-            .iter()
-            .find_map(|r| match r {
-                JobResult::Walker(w) if w.name == case => Some(w),
-                _ => None,
-            })
+        let walker = (results.iter())
+            .find(|w| w.name == case)
             .expect("case solved");
         let peak = |method: Method, point: &str| {
             let result = walker

@@ -333,3 +333,26 @@ fn with_the_tmd_the_area_loads_carry_it_and_the_moving_groups_say_they_do_not() 
     assert!(governing(b, Method::Coupled, "C") > 1.0);
     assert!(governing(d, Method::Coupled, "C") < 0.5);
 }
+
+#[test]
+fn with_comparison_off_the_code_cases_keep_their_values_with_the_tmd_and_drop_the_guide_s() {
+    let on = sheets(&bumerang_code_cases::with_tmd()).expect("solves");
+    let mut scenario = bumerang_code_cases::with_tmd().into_inner();
+    scenario.analysis.comparison = false;
+    let off = sheets(&scenario).expect("solves");
+    for (a, b) in on.iter().zip(&off) {
+        assert_eq!(a.governing, b.governing, "{}", a.name);
+        assert!(b.without.is_none(), "{}", b.name);
+        for (l, m) in a.lines.iter().zip(&b.lines) {
+            assert_eq!(
+                (&l.results, &l.dampers, l.forcing_band_hz),
+                (&m.results, &m.dampers, m.forcing_band_hz)
+            );
+            assert!(m.without.is_none());
+        }
+        // The area loads compared, the moving groups never did (on the bare structure).
+        let moving = matches!(a.model, "ukna-walkers" | "ukna-joggers");
+        assert_eq!(a.without.is_some(), !moving, "{}", a.name);
+        assert_eq!(a.dampers_not_applied, b.dampers_not_applied);
+    }
+}

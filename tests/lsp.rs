@@ -165,6 +165,7 @@ fn a_session_on_the_bumerang_example() {
         ("code class", check, "code c { setra class ‸ }\n"),
         ("code traffic class", check, "code c { hivoss traffic ‸ }\n"),
         ("code statement", check, "code c { setra class II\n  ‸ }\n"),
+        ("comparison", check, "analysis { comparison ‸ }\n"),
     ] {
         let (typed, cursor_at) = cursor(typed);
         let edited = format!("{}{typed}{}", &text[..at_offset], &text[at_offset..]);
@@ -184,6 +185,12 @@ fn a_session_on_the_bumerang_example() {
     values("code class", &["I", "II", "III"]);
     values("code traffic class", &["TC1", "TC2", "TC3", "TC4", "TC5"]);
     values("rule option value", &["I", "II", "III", "IV"]);
+    // After `comparison`, its two words in the table's order (enum members, kind 20).
+    assert_eq!(
+        completions["comparison"],
+        json!(["on (20)", "off (20)"]),
+        "comparison"
+    );
     values(
         "rule option value, traffic",
         &["TC1", "TC2", "TC3", "TC4", "TC5"],

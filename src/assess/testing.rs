@@ -79,6 +79,7 @@ pub fn scenario(frequency: f64) -> Scenario {
             }],
             time_step: 0.005,
             variation: Vec::new(),
+            comparison: true,
         },
         checks: vec![],
         rules: RuleSelection::default(),

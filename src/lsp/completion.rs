@@ -243,6 +243,9 @@ impl Completions<'_> {
             ("check", Some("by")) | ("analysis", Some("method")) => {
                 self.words_of("method", CompletionItemKind::ENUM_MEMBER)
             }
+            ("analysis", Some("comparison")) => {
+                self.words_of("comparison", CompletionItemKind::ENUM_MEMBER)
+            }
             ("pedestrian" | "code", Some("along")) => {
                 self.words_of("along", CompletionItemKind::ENUM_MEMBER)
             }

@@ -247,6 +247,7 @@ mod tests {
             "interaction",
             "model",
             "vary",
+            "comparison",
         ];
         for w in words() {
             for p in &w.places {

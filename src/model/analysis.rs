@@ -29,6 +29,7 @@ pub fn check(
     let mut time_step = Once::new("time step");
     let mut responses = Vec::new();
     let mut vary = Vec::new();
+    let mut comparison = Once::new("comparison");
     for stmt in body.map_or(&[][..], |b| &b.stmts) {
         match &stmt.kind {
             AnalysisStmt::Method(m) => method.set(cx, m, stmt.span),
@@ -39,8 +40,13 @@ pub fn check(
             // Checked with the load cases it applies to (`model::scenario`).
             AnalysisStmt::Interaction(_) => {}
             AnalysisStmt::Vary(v) => vary.push((v.as_ref(), stmt.span)),
+            AnalysisStmt::Comparison(word) => comparison.set(cx, word, stmt.span),
         }
     }
+    let comparison = match comparison.get() {
+        None => Some(true),
+        Some(word) => switch(cx, word),
+    };
     let methods = match method.get() {
         Some(names) => methods(cx, names),
         None => {
@@ -149,7 +155,32 @@ pub fn check(
         responses,
         time_step: time_step?,
         variation: variation?,
+        comparison: comparison?,
     })
+}
+
+/// The words `comparison` accepts: `on` (the default) runs the bare structure as well. `off`
+/// comes first so that a slip as close to both (`of`) is offered the word one writes.
+const COMPARISON: [(&str, bool); 2] = [("off", false), ("on", true)];
+
+/// `comparison on` or `comparison off`; E128 with a suggestion for another word.
+fn switch(cx: &mut Ctx, word: &Name) -> Option<bool> {
+    let found = COMPARISON.iter().find(|(w, _)| *w == word.text);
+    if found.is_none() {
+        cx.error(
+            Problem::new(
+                Code::UnknownKeyword,
+                format!("`comparison` is `on` or `off`, not `{}`", word.text),
+                "not `on` or `off`",
+                format!(
+                    "{}; `comparison off` runs only the structure with its dampers and walkers' bodies, not also the bare one (the default `on`)",
+                    did_you_mean(&word.text, "values", COMPARISON.map(|(w, _)| w))
+                ),
+            ),
+            word.span,
+        );
+    }
+    found.map(|(_, on)| *on)
 }
 
 fn methods(cx: &mut Ctx, names: &[Name]) -> Option<Vec<Method>> {

@@ -1,6 +1,6 @@
 //! Plausibility: values that pass every rule of the language but that no footbridge has, the
 //! typical unit slips (stations in mm, kg under a `t/m` header, 6 % for 0.6 %, ω for f, km/h
-//! for m/s, φ_w in mm beside φ_θ in rad/m). Each is a located warning (W100–W110): the run
+//! for m/s, φ_w in mm beside φ_θ in rad/m). Each is a located warning (W100–W111): the run
 //! still runs, and says so in every report.
 //!
 //! This module reads the checked scenario and, for the place of each value, the syntax tree it
@@ -69,8 +69,10 @@ pub fn check(cx: &mut Ctx, file: &ast::File, scenario: &Scenario) {
             }
             ItemKind::Analysis(body) => {
                 for stmt in &body.stmts {
-                    if let AnalysisStmt::Interaction(i) = &stmt.kind {
-                        interaction_overrides(cx, i);
+                    match &stmt.kind {
+                        AnalysisStmt::Interaction(i) => interaction_overrides(cx, i),
+                        AnalysisStmt::Comparison(_) => nothing_to_compare(cx, stmt.span, scenario),
+                        _ => {}
                     }
                 }
             }
@@ -81,6 +83,23 @@ pub fn check(cx: &mut Ctx, file: &ast::File, scenario: &Scenario) {
             _ => {}
         }
     }
+}
+
+/// W111 for `comparison off` where no damper has mass and no case has `interaction`: every
+/// job runs once anyway, so the line changes nothing (a damper meant to be declared?).
+fn nothing_to_compare(cx: &mut Ctx, at: crate::source::Span, scenario: &Scenario) {
+    if scenario.analysis.comparison || scenario.attaches() {
+        return;
+    }
+    cx.warn(
+        Problem::new(
+            Code::NothingToCompare,
+            "`comparison off` but nothing is attached to the deck: there is nothing to compare",
+            "no damper of mass and no `interaction` in this scenario",
+            "leave `comparison off` out, or declare the `damper` or `interaction` it was meant for",
+        ),
+        at,
+    );
 }
 
 /// `x` with three significant digits and no trailing zeros, as a reader takes in a value at

@@ -259,6 +259,10 @@ pub struct Analysis {
     /// The axes of a parameter study (`vary …`), in the order written; empty without one.
     /// The variants are their cartesian product, the first axis varying slowest.
     pub variation: Vec<Vary>,
+    /// Whether a job with dampers or interaction also runs on the bare structure, for the
+    /// reports' side-by-side comparison (`comparison on`, the default); `comparison off` runs
+    /// only the structure with them, at half the cost.
+    pub comparison: bool,
 }
 
 /// One `vary` line: a parameter and the values it takes, nominal included.
@@ -334,6 +338,13 @@ impl Vary {
 }
 
 impl Scenario {
+    /// Whether anything of mass is attached to the deck: a damper of mass, or a pedestrian or
+    /// crowd case whose walkers interact. Only then do the jobs run with and without them.
+    pub fn attaches(&self) -> bool {
+        self.dampers.iter().any(|d| d.mass > 0.0)
+            || self.cases.iter().any(|c| c.interaction().is_some())
+    }
+
     /// Variants of the parameter study: the product of the axes' lengths, 1 without `vary`.
     pub fn variant_count(&self) -> usize {
         self.analysis

@@ -14,6 +14,57 @@ pub struct Comparison {
     pub title: String,
     pub header: Vec<String>,
     pub rows: Vec<Vec<String>>,
+    /// The columns of numbers, aligned right.
+    pub numeric: std::ops::Range<usize>,
+}
+
+/// Where the table's "without" and "change" columns are: left out when the bare structure
+/// did not run (`comparison off`).
+const WITHOUT: usize = 3;
+const CHANGE: usize = 5;
+
+/// The table of `rows` under the columns `first` (what a row is), method, point, without,
+/// with, change and then `extra`, titled `with_and_without` when the bare structure ran
+/// (`compared`: some row has a value without), else `alone` without the "without" and
+/// "change" columns.
+fn table(
+    compared: bool,
+    (with_and_without, alone): (String, String),
+    (first, extra): (&str, &[&str]),
+    mut rows: Vec<Vec<String>>,
+) -> Option<Comparison> {
+    if rows.is_empty() {
+        return None;
+    }
+    let mut header: Vec<String> = [first, "method", "point", "without", "with", "change"]
+        .iter()
+        .chain(extra)
+        .map(|h| h.to_string())
+        .collect();
+    if compared {
+        return Some(Comparison {
+            title: with_and_without,
+            header,
+            rows,
+            numeric: WITHOUT..CHANGE + 1,
+        });
+    }
+    for row in std::iter::once(&mut header).chain(&mut rows) {
+        row.remove(CHANGE);
+        row.remove(WITHOUT);
+    }
+    Some(Comparison {
+        title: alone,
+        header,
+        rows,
+        numeric: WITHOUT..WITHOUT + 1,
+    })
+}
+
+/// Whether a design-code case's results carry the dampers: some damper has mass and the
+/// guide's load is solved with it.
+fn carries_dampers(report: &Report, c: &CodeReport) -> bool {
+    report.dampers.iter().any(|d| d.mass_kg > 0.0) && c.dampers_not_applied.is_none()
 }
 
 /// Lines that say what is attached: each damper, each case's walking-human model, and why
@@ -92,7 +143,7 @@ pub fn notes(report: &Report) -> Vec<String> {
     });
     let (mut damped, mut bare) = (Vec::new(), Vec::new());
     for c in codes {
-        if c.without.is_some() {
+        if carries_dampers(report, c) {
             damped.push(c.case.as_str());
         }
         if let Some(why) = &c.dampers_not_applied {
@@ -112,6 +163,7 @@ pub fn notes(report: &Report) -> Vec<String> {
         ));
     }
     out.extend(bare);
+    out.extend(report.comparison_not_run.clone());
     out
 }
 
@@ -133,17 +185,17 @@ pub fn comparisons(report: &Report) -> Vec<Comparison> {
 /// frequency that governs and the dampers' strokes and forces under that line's load.
 pub fn codes(report: &Report) -> Option<Comparison> {
     let mut rows = Vec::new();
+    let mut compared = false;
     for case in &report.cases {
         let CaseReport::Code(c) = case else { continue };
-        let Some(without) = &c.without else { continue };
+        if !carries_dampers(report, c) {
+            continue;
+        }
         for with in c.results.iter().filter(|r| r.method != Method::Factors) {
-            let Some(before) = without
-                .iter()
-                .find(|r| r.method == with.method && r.section == with.section)
-            else {
-                continue;
-            };
-            let point = (before.points.iter())
+            let before = (c.without.iter().flatten())
+                .find(|r| r.method == with.method && r.section == with.section);
+            compared |= before.is_some();
+            let point = (before.unwrap_or(with).points.iter())
                 .filter_map(|(name, p)| p.peak_accel.map(|v| (name, v)))
                 .max_by(|a, b| a.1.total_cmp(&b.1))
                 .map_or_else(String::new, |(name, _)| name.to_owned());
@@ -163,7 +215,7 @@ pub fn codes(report: &Report) -> Option<Comparison> {
                     .collect::<Vec<_>>()
                     .join("; ")
             });
-            let before = before.points.get(&point).and_then(|p| p.peak_accel);
+            let before = before.and_then(|b| b.points.get(&point)?.peak_accel);
             let after = after.and_then(|p| p.peak_accel);
             rows.push(vec![
                 c.case.clone(),
@@ -177,25 +229,17 @@ pub fn codes(report: &Report) -> Option<Comparison> {
             ]);
         }
     }
-    (!rows.is_empty()).then(|| Comparison {
-        title: "design-code cases with and without dampers, at the point of the largest peak \
-                without: governing peak acceleration [m/s²]; with dampers at the worst forcing \
-                frequency of the guide's band"
+    let titles = (
+        "design-code cases with and without dampers, at the point of the largest peak \
+         without: governing peak acceleration [m/s²]; with dampers at the worst forcing \
+         frequency of the guide's band"
             .into(),
-        header: [
-            "case",
-            "method",
-            "point",
-            "without",
-            "with",
-            "change",
-            "forcing [Hz]",
-            "stroke, force",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })
+        "design-code cases with dampers, at the point of the largest peak: governing peak \
+         acceleration [m/s²] at the worst forcing frequency of the guide's band"
+            .into(),
+    );
+    let columns = ("case", &["forcing [Hz]", "stroke, force"][..]);
+    table(compared, titles, columns, rows)
 }
 
 /// The walkers' peak accelerations with and without, per case, method and point, with the
@@ -208,7 +252,7 @@ pub fn walkers(report: &Report) -> Option<Comparison> {
             continue;
         };
         let Some(a) = &w.attached else { continue };
-        let peak = (a.without.iter())
+        let peak = (a.without.as_ref().unwrap_or(&w.results).iter())
             .flat_map(|r| r.points.iter().filter_map(|(_, p)| p.peak_accel))
             .fold(0.0, f64::max);
         match worst.iter_mut().find(|(x, _)| x.case == w.case) {
@@ -218,14 +262,16 @@ pub fn walkers(report: &Report) -> Option<Comparison> {
         }
     }
     let mut rows = Vec::new();
+    let mut compared = false;
     for (w, _) in worst {
         let a = w.attached.as_ref().expect("kept with oscillators");
         for with in &w.results {
-            let Some(without) = same_method(&a.without, with) else {
+            let Some(without) = bare_of(a.without.as_deref(), with) else {
                 continue;
             };
-            let point = governing(without, |p| p.peak_accel);
-            let before = without.points.get(&point).and_then(|p| p.peak_accel);
+            compared |= without.is_some();
+            let point = governing(without.unwrap_or(with), |p| p.peak_accel);
+            let before = without.and_then(|b| b.points.get(&point)?.peak_accel);
             let after = with.points.get(&point).and_then(|p| p.peak_accel);
             rows.push(vec![
                 w.label(),
@@ -238,23 +284,27 @@ pub fn walkers(report: &Report) -> Option<Comparison> {
             ]);
         }
     }
-    (!rows.is_empty()).then(|| Comparison {
-        title: "walkers with and without dampers / interaction, at the point of the largest peak \
-                (a sweep at its worst offset): peak acceleration [m/s²]"
+    let titles = (
+        "walkers with and without dampers / interaction, at the point of the largest peak \
+         (a sweep at its worst offset): peak acceleration [m/s²]"
             .into(),
-        header: [
-            "case",
-            "method",
-            "point",
-            "without",
-            "with",
-            "change",
-            "stroke, force",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })
+        "walkers with dampers / interaction, at the point of the largest peak (a sweep at its \
+         worst offset): peak acceleration [m/s²]"
+            .into(),
+    );
+    table(compared, titles, ("case", &["stroke, force"]), rows)
+}
+
+/// The bare structure's result for the row of `with`: `Some(None)` when the bare structure
+/// did not run (`comparison off`), `None` when it ran without that method (no row).
+fn bare_of<'a, V>(
+    without: Option<&'a [MethodReport<V>]>,
+    with: &MethodReport<V>,
+) -> Option<Option<&'a MethodReport<V>>> {
+    match without {
+        Some(bare) => same_method(bare, with).map(Some),
+        None => Some(None),
+    }
 }
 
 /// The result of `with`'s method at its section among `results`.
@@ -279,14 +329,14 @@ fn governing<V>(r: &MethodReport<V>, value: impl Fn(&PointReport<V>) -> Option<f
 /// the occupied structure's effective frequency and damping of its first mode.
 pub fn crowd(crowd: &CrowdReport) -> Option<Comparison> {
     let mut rows = Vec::new();
+    let mut compared = false;
     for d in &crowd.densities {
         let Some(a) = &d.attached else { continue };
         for with in &d.results {
-            let Some(without) =
-                (a.without.iter()).find(|r| r.method == with.method && r.section == with.section)
-            else {
+            let Some(without) = bare_of(a.without.as_deref(), with) else {
                 continue;
             };
+            compared |= without.is_some();
             let effective = (a.effective_modes.iter())
                 .filter(|e| e.method == with.method)
                 .map(|e| {
@@ -302,9 +352,9 @@ pub fn crowd(crowd: &CrowdReport) -> Option<Comparison> {
                 .collect::<Vec<_>>()
                 .join("; ");
             let oscillators = oscillators(&a.dampers, &a.bodies, with.method, |s| s.mean);
-            let point = governing(without, |p| p.peak_accel.map(|s| s.mean));
+            let point = governing(without.unwrap_or(with), |p| p.peak_accel.map(|s| s.mean));
             {
-                let before = without.points.get(&point).and_then(|p| p.peak_accel);
+                let before = without.and_then(|b| b.points.get(&point)?.peak_accel);
                 let after = with.points.get(&point).and_then(|p| p.peak_accel);
                 let stats = |s: Option<crate::solve::results::Stats>| {
                     s.map_or("—".into(), |s| {
@@ -324,26 +374,23 @@ pub fn crowd(crowd: &CrowdReport) -> Option<Comparison> {
             }
         }
     }
-    (!rows.is_empty()).then(|| Comparison {
-        title: format!(
+    let titles = (
+        format!(
             "crowd {} with and without dampers / interaction, at the point of the largest mean \
              peak: mean peak acceleration ± sd [m/s²] over {} runs",
             crowd.case, crowd.runs
         ),
-        header: [
-            "density",
-            "method",
-            "point",
-            "without",
-            "with",
-            "change",
-            "effective mode ± sd",
-            "mean stroke, force",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows,
-    })
+        format!(
+            "crowd {} with dampers / interaction, at the point of the largest mean peak: mean \
+             peak acceleration ± sd [m/s²] over {} runs",
+            crowd.case, crowd.runs
+        ),
+    );
+    let columns = (
+        "density",
+        &["effective mode ± sd", "mean stroke, force"][..],
+    );
+    table(compared, titles, columns, rows)
 }
 
 /// A ratio as a percentage, `8.41 %`.

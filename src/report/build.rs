@@ -63,6 +63,8 @@ pub fn build(
             })
             .collect(),
         dampers: dampers(scenario),
+        comparison_not_run: (!scenario.analysis.comparison && scenario.attaches())
+            .then(|| COMPARISON_NOT_RUN.to_owned()),
         cases: results.into_iter().map(|r| case(scenario, r)).collect(),
         checks: checks(scenario, assessment),
         findings: findings(assessment),
@@ -99,6 +101,11 @@ fn dampers(scenario: &Scenario) -> Vec<DamperSpec> {
         .collect()
 }
 
+/// What `comparison off` leaves out, said once in every report.
+const COMPARISON_NOT_RUN: &str = "the bare structure was not run (`comparison off` in the \
+     analysis): every response is the structure's with what is attached to it (dampers, \
+     walkers' bodies), and none is compared without";
+
 fn interaction(i: Option<&Interaction>) -> Option<InteractionReport> {
     i.map(|i| InteractionReport {
         model: i.model.keyword(),
@@ -125,7 +132,7 @@ fn attached<V>(
         force_n: value(&p.force),
     };
     AttachedReport {
-        without: a.without.iter().map(methods).collect(),
+        without: (a.without.as_ref()).map(|bare| bare.iter().map(methods).collect()),
         factors_not_applicable: a.factors_dropped.clone(),
         dampers: (a.dampers.iter())
             .map(|d| oscillator(scenario.dampers[d.damper].name.clone(), &d.peaks))

@@ -24,6 +24,10 @@ pub struct Report {
     /// The tuned mass dampers on the deck (absent without dampers).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub dampers: Vec<DamperSpec>,
+    /// With `comparison off` and something attached: that the bare structure was not run,
+    /// so the cases' `attached` hold no `without` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison_not_run: Option<String>,
     pub cases: Vec<CaseReport>,
     pub checks: Vec<CheckReport>,
     pub findings: Vec<FindingReport>,
@@ -92,8 +96,10 @@ pub struct InteractionReport {
 /// they did. Walkers give numbers, crowds statistics over the runs of a density.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AttachedReport<V> {
-    /// The responses on the bare structure, in the shape of the case's `results`.
-    pub without: Vec<MethodReport<V>>,
+    /// The responses on the bare structure, in the shape of the case's `results`; absent
+    /// with `comparison off`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<MethodReport<V>>>,
     /// Why the factor method is not among the results with oscillators, when it was asked.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub factors_not_applicable: Option<String>,

@@ -600,7 +600,7 @@ impl Page {
             for row in &comparison.rows {
                 self.push("<tr>");
                 for (i, cell) in row.iter().enumerate() {
-                    let class = if (3..6).contains(&i) {
+                    let class = if comparison.numeric.contains(&i) {
                         " class=\"num\""
                     } else {
                         ""
@@ -611,10 +611,13 @@ impl Page {
             }
             self.push("</table>\n");
         }
-        // Per response section, the point that moves most without the dampers.
+        // Per response section, the point that moves most without the dampers (with them
+        // when the comparison did not run).
         let mut shown: Vec<&FrequencyResponse> = Vec::new();
         for frf in &report.frf {
-            let peak = |f: &FrequencyResponse| f.without.iter().copied().fold(0.0, f64::max);
+            let peak = |f: &FrequencyResponse| {
+                (f.without.as_ref().unwrap_or(&f.with).iter().copied()).fold(0.0, f64::max)
+            };
             match shown.iter_mut().find(|s| s.response == frf.response) {
                 Some(s) if peak(s) < peak(frf) => *s = frf,
                 Some(_) => {}
@@ -624,11 +627,15 @@ impl Page {
         for frf in shown {
             let section = &report.deck.sections[frf.section].name;
             let caption = format!(
-                "The structure's accelerance at {} {} per unit force there ({} framework), \
-                 without and with the dampers.",
+                "The structure's accelerance at {} {} per unit force there ({} framework), {}.",
                 escape(section),
                 escape(&frf.point),
-                frf.method
+                frf.method,
+                if frf.without.is_some() {
+                    "without and with the dampers"
+                } else {
+                    "with the dampers (the bare structure's is not computed: `comparison off`)"
+                }
             );
             self.figure(plot::frf::accelerance(frf, section), 600, &caption);
         }
@@ -822,7 +829,9 @@ impl Page {
         panels: &[plot::Panel],
         methods: &[Method],
     ) {
-        if crowd.densities.iter().all(|d| d.attached.is_none()) {
+        // Nothing to compare: no oscillators, or the bare structure not run (`comparison off`).
+        if (crowd.densities.iter()).all(|d| d.attached.as_ref().is_none_or(|a| a.without.is_none()))
+        {
             return;
         }
         let Some(&method) = (methods.iter())

@@ -309,7 +309,13 @@ fn attached(report: &Report) -> String {
         let header: Vec<String> = comparison.header.iter().map(|h| cell(h)).collect();
         let _ = writeln!(out, "| {} |", header.join(" | "));
         let align: Vec<&str> = (0..header.len())
-            .map(|i| if (3..6).contains(&i) { "---:" } else { "---" })
+            .map(|i| {
+                if comparison.numeric.contains(&i) {
+                    "---:"
+                } else {
+                    "---"
+                }
+            })
             .collect();
         let _ = writeln!(out, "|{}|", align.join("|"));
         for row in &comparison.rows {

@@ -426,7 +426,7 @@ fn attached(report: &Report) -> String {
     }
     for comparison in super::attached::comparisons(report) {
         let columns = (comparison.header.iter().enumerate()).map(|(i, h)| {
-            let align = if (3..6).contains(&i) {
+            let align = if comparison.numeric.contains(&i) {
                 Align::Right
             } else {
                 Align::Left

@@ -80,8 +80,10 @@ pub struct WalkerResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AttachedResult<V> {
     /// The methods' results on the bare structure, as the job's results would be without
-    /// dampers and interaction (the factor method included when the analysis asks for it).
-    pub without: Vec<MethodResult<V>>,
+    /// dampers and interaction (the factor method included when the analysis asks for it);
+    /// `None` when the analysis says `comparison off` and the bare structure is not run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub without: Option<Vec<MethodResult<V>>>,
     /// Why the factor method is missing from the results with oscillators, when the
     /// analysis asked for it.
     pub factors_dropped: Option<String>,
@@ -429,7 +431,8 @@ pub struct FrequencyResponse {
     pub method: Method,
     /// Hz.
     pub frequencies: Vec<f64>,
-    /// |accelerance| without and with the dampers, m/s²/N.
-    pub without: Vec<f64>,
+    /// |accelerance| without and with the dampers, m/s²/N; not computed without the
+    /// comparison (`comparison off`).
+    pub without: Option<Vec<f64>>,
     pub with: Vec<f64>,
 }

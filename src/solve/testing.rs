@@ -87,6 +87,7 @@ pub fn analysis(section: usize, points: &[(&str, f64)], time_step: f64) -> Analy
         }],
         time_step,
         variation: Vec::new(),
+        comparison: true,
     }
 }
 

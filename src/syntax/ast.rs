@@ -274,6 +274,8 @@ pub enum AnalysisStmt {
     TimeStep(Quantity),
     Interaction(Interaction),
     Vary(Box<Vary>),
+    /// `comparison on|off`, the word as written (the checker reads it).
+    Comparison(Name),
 }
 
 /// `vary PARAMETER of TARGET VALUES`: one axis of a parameter study.

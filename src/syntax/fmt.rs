@@ -258,6 +258,7 @@ impl Printer<'_> {
                             )
                         }
                         AnalysisStmt::Interaction(i) => self.interaction(i),
+                        AnalysisStmt::Comparison(n) => format!("comparison {}", self.s(n.span)),
                         AnalysisStmt::Response { section, points } => {
                             let mut t = format!("response at {}", self.s(section.span));
                             if !points.is_empty() {

@@ -346,6 +346,7 @@ fn analysis_stmt(p: P) -> AnalysisStmt {
     match p.as_rule() {
         Rule::interaction => AnalysisStmt::Interaction(interaction(p)),
         Rule::method => AnalysisStmt::Method(args(p).map(name).collect()),
+        Rule::comparison => AnalysisStmt::Comparison(name(args(p).next().unwrap())),
         Rule::response => {
             let mut inner = args(p);
             inner.next(); // `at`
@@ -762,6 +763,7 @@ pub fn rule_name(rule: Rule) -> &'static str {
         Rule::k_time | Rule::time_step => "`time step`",
         Rule::k_vary | Rule::vary => "`vary`",
         Rule::k_of => "`of`",
+        Rule::k_comparison | Rule::comparison => "`comparison`",
         Rule::vary_param => "`frequency`, `damping` or `mass`",
         Rule::bracketed => "a list `[…, …]`",
         Rule::k_for | Rule::check_for => "`for`",

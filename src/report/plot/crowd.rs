@@ -79,7 +79,7 @@ fn as_run(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
 
 /// The same crowds on the bare structure.
 fn bare(d: &DensityReport) -> Option<&[MethodReport<Stats>]> {
-    d.attached.as_ref().map(|a| &a.without[..])
+    d.attached.as_ref()?.without.as_deref()
 }
 
 /// Figure 11 for `crowd` at `section`: `methods` compared at each of `points`.

@@ -1,6 +1,7 @@
 //! The walker and crowd jobs with oscillators attached: the scenario's dampers and, where a
 //! case asks for `interaction`, its walkers' bodies. Each such job runs twice, with and
-//! without them, so the report can put the two side by side.
+//! without them, so the report can put the two side by side; with `comparison off` in the
+//! analysis it runs once, with them.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -46,8 +47,9 @@ pub struct Excitation<'a> {
 }
 
 /// The frameworks' results with `attachments` on the deck, and, when anything of mass is
-/// attached, the comparison with the bare structure. Without attachments it is exactly
-/// [`frameworks::analyse_from`] on `excitation.without`.
+/// attached, what it did and (unless the analysis says `comparison off`) the comparison with
+/// the bare structure. Without attachments it is exactly [`frameworks::analyse_from`] on
+/// `excitation.without`.
 pub fn with_and_without(
     scenario: &Scenario,
     excitation: Excitation,
@@ -63,16 +65,22 @@ pub fn with_and_without(
         footfalls: excitation.footfalls,
         cancel: excitation.cancel,
     };
-    let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
     if !attachments.any() {
+        let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
         return Ok((bare, None));
     }
-    if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-        return Err(SolveError::Cancelled);
-    }
+    let without = if scenario.analysis.comparison {
+        let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
+        if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(SolveError::Cancelled);
+        }
+        Some(bare.analysed.results)
+    } else {
+        None
+    };
     let out = analyse(input, excitation.with, &arm, attachments)?;
     let mut result = AttachedResult {
-        without: bare.analysed.results,
+        without,
         factors_dropped: out.factors_dropped.map(String::from),
         dampers: Vec::new(),
         bodies: Vec::new(),
@@ -163,9 +171,10 @@ pub fn crowd_bodies(
 /// Frequencies of a [`frequency_responses`] sweep.
 const FRF_SAMPLES: usize = 400;
 
-/// The structure's frequency-response function at every response point, with and without the
-/// scenario's dampers, from half the lowest mode's frequency to 1.5 times the highest's, in
-/// the coupled framework when it runs (else bending); empty without dampers.
+/// The structure's frequency-response function at every response point, with and (unless
+/// `comparison off`) without the scenario's dampers, from half the lowest mode's frequency
+/// to 1.5 times the highest's, in the coupled framework when it runs (else bending); empty
+/// without dampers.
 pub fn frequency_responses(scenario: &Scenario) -> Vec<FrequencyResponse> {
     let fixed = dampers(scenario);
     if fixed.is_empty() {
@@ -186,7 +195,7 @@ pub fn frequency_responses(scenario: &Scenario) -> Vec<FrequencyResponse> {
     let frequencies: Vec<f64> = (0..FRF_SAMPLES)
         .map(|i| low + (high - low) * i as f64 / (FRF_SAMPLES - 1) as f64)
         .collect();
-    let bare = System::new(framework, deck, modes, &[]);
+    let bare = (scenario.analysis.comparison).then(|| System::new(framework, deck, modes, &[]));
     let damped = System::new(framework, deck, modes, &fixed);
     let magnitude = |system: &System, at: Place| -> Vec<f64> {
         (system.frf(at, at, &frequencies).iter())
@@ -207,7 +216,7 @@ pub fn frequency_responses(scenario: &Scenario) -> Vec<FrequencyResponse> {
                 point: point.name.clone(),
                 method,
                 frequencies: frequencies.clone(),
-                without: magnitude(&bare, at),
+                without: bare.as_ref().map(|bare| magnitude(bare, at)),
                 with: magnitude(&damped, at),
             });
         }

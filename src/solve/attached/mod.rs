@@ -50,7 +50,8 @@
 //! the case has `interaction`, the walkers' bodies ([`human::WalkingHuman`] of the case's
 //! model), and once more without them ([`frameworks::analyse_from`], bit for bit the job
 //! without oscillators), so the report puts the two side by side
-//! ([`jobs::with_and_without`]). A job with nothing attached runs once, as before.
+//! ([`jobs::with_and_without`]); with `comparison off` in the analysis, only with them. A
+//! job with nothing attached runs once, as before.
 //!
 //! **A walker** carries its own body ([`Moving::walker`]) on the corner grid of its
 //! footfalls with the instant it leaves the deck on a node ([`Attachments::walker_grid`]).

@@ -61,7 +61,7 @@ pub struct Sheet {
     /// dampers on the deck, the structure's with them ([`damped`]).
     pub governing: Vec<Governing>,
     /// With dampers on the deck: the governing values of the guide's sheet on the bare
-    /// structure, for the comparison.
+    /// structure, for the comparison (not with `comparison off`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub without: Option<Vec<Governing>>,
     /// With dampers on the deck, why this case's values are the bare structure's (UK NA
@@ -252,7 +252,8 @@ pub struct LoadLine {
     /// response section; with dampers on the deck, the structure's with them, each point at
     /// its worst forcing frequency in `forcing_band_hz` ([`damped`]).
     pub results: Vec<MethodResult>,
-    /// With dampers on the deck: the guide's values on the bare structure.
+    /// With dampers on the deck: the guide's values on the bare structure (not with
+    /// `comparison off`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub without: Option<Vec<MethodResult>>,
     /// With dampers on the deck: the band of forcing frequencies searched, Hz.
@@ -501,7 +502,8 @@ impl<'a> Context<'a> {
         }
         let damped = !self.dampers.is_empty();
         let moving = matches!(code.model, CodeModel::UknaGroup { .. });
-        let without = (damped && !moving).then(|| {
+        let compared = damped && !moving && self.scenario.analysis.comparison;
+        let without = compared.then(|| {
             governing(self.scenario, &lines, |l| {
                 l.without.as_deref().unwrap_or(&l.results)
             })
@@ -671,6 +673,10 @@ impl Context<'_> {
     /// structure's with them, each point at its worst forcing frequency of the band, the
     /// guide's values move to `without`, and the factors method is left out (it does not
     /// apply with oscillators on the deck, [`crate::solve::attached::FACTORS_DO_NOT_APPLY`]).
+    ///
+    /// The guide's values are the closed form the line is built from, not a separate run of
+    /// the bare structure, so `comparison off` saves nothing here; it drops them all the same,
+    /// so that every report of that scenario has the one column "with".
     fn damp(&self, mut line: LoadLine, load: &AreaLoad) -> LoadLine {
         let shape = |e: f64, z: usize| -> Vec<f64> {
             (self.scenario.modes.iter())
@@ -682,7 +688,7 @@ impl Context<'_> {
         };
         let bare = line.results.clone();
         line.results.retain(|r| r.method != Method::Factors);
-        line.without = Some(bare);
+        line.without = self.scenario.analysis.comparison.then_some(bare);
         // No load, no response: every value stays 0, at no particular frequency.
         if line.modal_force == 0.0 {
             return line;

@@ -345,11 +345,17 @@ fn attached_stats(
         })
     };
     Some(AttachedResult {
-        without: method_stats(
-            scenario,
-            &first.without,
-            &runs.iter().map(|r| &r.without[..]).collect::<Vec<_>>(),
-        ),
+        // Every run has the bare results, or none has (`comparison off`).
+        without: (first.without.as_ref()).map(|bare| {
+            method_stats(
+                scenario,
+                bare,
+                &runs
+                    .iter()
+                    .flat_map(|r| r.without.as_deref())
+                    .collect::<Vec<_>>(),
+            )
+        }),
         factors_dropped: first.factors_dropped.clone(),
         dampers: (first.dampers.iter().enumerate())
             .map(|(i, d)| {
