@@ -37,7 +37,7 @@ impl Oscillator {
 
     /// The acceleration q̈ = f − 2ξω q̇ − ω² q from the equation of motion.
     pub fn acceleration(self, force: f64, q: f64, v: f64) -> f64 {
-        force - 2.0 * self.decay() * v - self.omega * self.omega * q
+        Accel::of(self).at(force, q, v)
     }
 
     /// The jerk d q̈/dt = ḟ − 2ξω q̈ − ω² q̇, given the force slope `slope` on that side.
@@ -200,7 +200,8 @@ pub fn integrate_all(
     out
 }
 
-/// [`integrate_all`] for `L` forces at once; each force array becomes its acceleration.
+/// [`integrate_all`] for `L` forces at once; each force array becomes its acceleration,
+/// q̈ = f − 2ξω q̇ − ω² q, node by node as the recurrence reaches it (one pass over the grid).
 fn integrate_lanes<const L: usize>(
     osc: Oscillator,
     grid: &TimeGrid,
@@ -211,29 +212,61 @@ fn integrate_lanes<const L: usize>(
     for f in &forces {
         assert_eq!(f.len(), n, "one force value per node");
     }
-    // From rest: q = q̇ = 0 at the first node; each run appends its other nodes.
+    let accel = Accel::of(osc);
+    // From rest: q = q̇ = 0 at the first node; each run fills in its other nodes.
     let mut q: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut v: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut x = [[0.0; 2]; L];
+    // The force at the first node of the next run (its array slot holds q̈ once reached).
+    let mut f0: [f64; L] = std::array::from_fn(|l| forces[l][0]);
+    for (f, &f0) in forces.iter_mut().zip(&f0) {
+        f[0] = accel.at(f0, 0.0, 0.0);
+    }
     for run in &grid.runs {
         let kernel = Kernel::new(&cache.get(osc, run.h));
         let nodes = run.first..run.first + run.steps + 1;
-        let f = std::array::from_fn(|l| &forces[l][nodes.clone()]);
-        let mut qs = q.each_mut().map(|q| &mut q[nodes.clone()]);
-        let mut vs = v.each_mut().map(|v| &mut v[nodes.clone()]);
-        x = kernel.run(x, f, &mut qs, &mut vs);
-    }
-    // The force arrays become the accelerations, q̈ = f − 2ξω q̇ − ω² q.
-    for l in 0..L {
-        for ((f, &q), &v) in forces[l].iter_mut().zip(&q[l]).zip(&v[l]) {
-            *f = osc.acceleration(*f, q, v);
-        }
+        let lanes = Lanes {
+            f: forces.each_mut().map(|f| &mut f[nodes.clone()]),
+            q: q.each_mut().map(|q| &mut q[nodes.clone()]),
+            v: v.each_mut().map(|v| &mut v[nodes.clone()]),
+        };
+        (x, f0) = kernel.run(x, f0, lanes, accel);
     }
     let mut lanes = q.into_iter().zip(v).zip(forces);
     std::array::from_fn(|_| {
         let ((q, v), a) = lanes.next().expect("L lanes");
         ModalResponse { osc, q, v, a }
     })
+}
+
+/// [`Oscillator::acceleration`] with its two coefficients computed once, to the same bits.
+#[derive(Debug, Clone, Copy)]
+struct Accel {
+    /// 2ξω.
+    c: f64,
+    /// ω².
+    k: f64,
+}
+
+impl Accel {
+    fn of(osc: Oscillator) -> Accel {
+        Accel {
+            c: 2.0 * osc.decay(),
+            k: osc.omega * osc.omega,
+        }
+    }
+
+    fn at(self, force: f64, q: f64, v: f64) -> f64 {
+        force - self.c * v - self.k * q
+    }
+}
+
+/// One run's nodes of each lane, the first included: the forces (overwritten with the
+/// accelerations from the second node on), and q and q̇ to fill in.
+struct Lanes<'a, const L: usize> {
+    f: [&'a mut [f64]; L],
+    q: [&'a mut [f64]; L],
+    v: [&'a mut [f64]; L],
 }
 
 /// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars:
@@ -260,16 +293,16 @@ impl Kernel {
         }
     }
 
-    /// Carries the states `x` of each lane at the first node of the run through its other
-    /// nodes (`f` holds each lane's run nodes, first included), appending them to `q` and `v`,
-    /// and returns the states at the last.
+    /// Carries the states `x` of each lane at the first node of the run, under the forces
+    /// `f0` there, through its other nodes, filling in q, q̇ and q̈ (over the force), and
+    /// returns the states and forces at the last node.
     fn run<const L: usize>(
         &self,
         x: [[f64; 2]; L],
-        f: [&[f64]; L],
-        q: &mut [&mut [f64]; L],
-        v: &mut [&mut [f64]; L],
-    ) -> [[f64; 2]; L] {
+        mut f0: [f64; L],
+        lanes: Lanes<L>,
+        accel: Accel,
+    ) -> ([[f64; 2]; L], [f64; L]) {
         let Kernel {
             phi: p,
             phi2: r,
@@ -277,37 +310,49 @@ impl Kernel {
             phik,
             g1,
         } = *self;
+        let Lanes { f, q, v } = lanes;
+        let nodes = f[0].len();
+        for l in 0..L {
+            assert!(f[l].len() == nodes && q[l].len() == nodes && v[l].len() == nodes);
+        }
         let mut y: [[f64; 2]; L] =
-            std::array::from_fn(|l| [x[l][0] - g1[0] * f[l][0], x[l][1] - g1[1] * f[l][0]]);
-        let steps = f[0].len() - 1;
+            std::array::from_fn(|l| [x[l][0] - g1[0] * f0[l], x[l][1] - g1[1] * f0[l]]);
+        let steps = nodes - 1;
         let mut m = 0;
         while m + 2 <= steps {
             for l in 0..L {
-                let (f0, f1, f2) = (f[l][m], f[l][m + 1], f[l][m + 2]);
+                let (f1, f2) = (f[l][m + 1], f[l][m + 2]);
                 let [a, b] = y[l];
                 let once = [
-                    p[0] * a + p[1] * b + k[0] * f0,
-                    p[2] * a + p[3] * b + k[1] * f0,
+                    p[0] * a + p[1] * b + k[0] * f0[l],
+                    p[2] * a + p[3] * b + k[1] * f0[l],
                 ];
                 let twice = [
-                    r[0] * a + r[1] * b + (phik[0] * f0 + k[0] * f1),
-                    r[2] * a + r[3] * b + (phik[1] * f0 + k[1] * f1),
+                    r[0] * a + r[1] * b + (phik[0] * f0[l] + k[0] * f1),
+                    r[2] * a + r[3] * b + (phik[1] * f0[l] + k[1] * f1),
                 ];
-                (q[l][m + 1], q[l][m + 2]) = (once[0] + g1[0] * f1, twice[0] + g1[0] * f2);
-                (v[l][m + 1], v[l][m + 2]) = (once[1] + g1[1] * f1, twice[1] + g1[1] * f2);
+                let (q1, q2) = (once[0] + g1[0] * f1, twice[0] + g1[0] * f2);
+                let (v1, v2) = (once[1] + g1[1] * f1, twice[1] + g1[1] * f2);
+                (q[l][m + 1], q[l][m + 2]) = (q1, q2);
+                (v[l][m + 1], v[l][m + 2]) = (v1, v2);
+                (f[l][m + 1], f[l][m + 2]) = (accel.at(f1, q1, v1), accel.at(f2, q2, v2));
                 y[l] = twice;
+                f0[l] = f2;
             }
             m += 2;
         }
         if m < steps {
             for l in 0..L {
-                let (f0, f1) = (f[l][m], f[l][m + 1]);
+                let f1 = f[l][m + 1];
                 let [a, b] = y[l];
-                q[l][m + 1] = p[0] * a + p[1] * b + k[0] * f0 + g1[0] * f1;
-                v[l][m + 1] = p[2] * a + p[3] * b + k[1] * f0 + g1[1] * f1;
+                let q1 = p[0] * a + p[1] * b + k[0] * f0[l] + g1[0] * f1;
+                let v1 = p[2] * a + p[3] * b + k[1] * f0[l] + g1[1] * f1;
+                (q[l][m + 1], v[l][m + 1]) = (q1, v1);
+                f[l][m + 1] = accel.at(f1, q1, v1);
+                f0[l] = f1;
             }
         }
-        std::array::from_fn(|l| [q[l][steps], v[l][steps]])
+        (std::array::from_fn(|l| [q[l][steps], v[l][steps]]), f0)
     }
 }
 
