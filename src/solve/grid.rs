@@ -68,9 +68,8 @@ impl TimeGrid {
             let h = (b - a) / steps as f64;
             let quantum = max_step / STEP_RESOLUTION;
             let canonical = (h / quantum).round() * quantum;
-            grid.push_run(steps, canonical, |m| {
-                if m == steps { b } else { a + m as f64 * h }
-            });
+            grid.push_run(steps, canonical, |m| a + m as f64 * h);
+            *grid.times.last_mut().expect("a run has a node") = b;
         }
         grid
     }
@@ -100,7 +99,8 @@ impl TimeGrid {
             steps,
             h,
         });
-        self.times.extend((1..=steps).map(time));
+        // A half-open range: its exact length lets the extension run without a check per node.
+        self.times.extend((1..steps + 1).map(time));
     }
 
     /// Number of nodes.
