@@ -101,9 +101,11 @@ impl Solved {
         out
     }
 
-    /// The acceleration history of every point of every method.
-    pub fn histories(&self) -> Histories {
-        let points = self
+    /// The acceleration history of every point of every method; the histories keep the
+    /// grid's times without copying them.
+    pub fn into_histories(self) -> Histories {
+        let this = &self;
+        let points = this
             .analysed
             .results
             .iter()
@@ -117,12 +119,12 @@ impl Solved {
                         response: r.response,
                         section: r.section,
                         point: point.name.clone(),
-                        accel: self.accel_history(k, p),
+                        accel: this.accel_history(k, p),
                     })
             })
             .collect();
         Histories {
-            times: self.modal.times.clone(),
+            times: self.modal.times,
             points,
         }
     }

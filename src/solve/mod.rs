@@ -431,7 +431,7 @@ fn run_walker_recording(
 ) -> Result<(WalkerResult, Option<results::Histories>), SolveError> {
     let (result, _, solved) = walker_response(scenario, job, cancel)?;
     let histories =
-        (keep(peak_of_analysed(&solved.analysed)) == Keep::Yes).then(|| solved.histories());
+        (keep(peak_of_analysed(&solved.analysed)) == Keep::Yes).then(|| solved.into_histories());
     Ok((result, histories))
 }
 
@@ -459,11 +459,8 @@ fn walker_response(
     }
     let without = TimeGrid::for_footfalls(&walk.footfalls, 0.0, walk.duration, step);
     // Only bodies leaving the deck add nodes to the grid with the attachments.
-    let with = if attachments.moving.is_empty() {
-        without.clone()
-    } else {
-        attachments.walker_grid(&walk.footfalls, walk.duration, step)
-    };
+    let with = (!attachments.moving.is_empty())
+        .then(|| attachments.walker_grid(&walk.footfalls, walk.duration, step));
     let excitation = attached::jobs::Excitation {
         start: frameworks::Start::Rest,
         footfalls: &walk.footfalls,

@@ -40,7 +40,7 @@ pub fn trace(scenario: &Scenario, job: &Job) -> Result<Trace, SolveError> {
             let (result, walk, solved) = super::walker_response(scenario, job, None)?;
             Ok(Trace {
                 output: JobOutput::Walker(result),
-                histories: solved.histories(),
+                histories: solved.into_histories(),
                 footsteps: (walk.footfalls.iter())
                     .map(|&footfall| Footstep {
                         pedestrian: 0,
@@ -76,7 +76,7 @@ pub fn trace(scenario: &Scenario, job: &Job) -> Result<Trace, SolveError> {
                 .collect();
             Ok(Trace {
                 output: JobOutput::CrowdRun(responded.run),
-                histories: solved.histories(),
+                histories: solved.into_histories(),
                 footsteps,
                 trajectories: realisation.tracks.samples,
             })

@@ -34,13 +34,14 @@ pub fn dampers(scenario: &Scenario) -> Vec<Fixed> {
         .collect()
 }
 
-/// One excitation: the footfalls from `start`, the grid with the attachments (whose nodes
-/// may include the bodies' exits) and the grid without; `cancel` stops the integration with
-/// walkers' bodies on the deck at its next step.
+/// One excitation: the footfalls from `start`, the grid without the attachments and, when
+/// it differs, the grid with them (whose nodes may include the bodies' exits; `None` is a
+/// copy of `without`, made only if anything is attached); `cancel` stops the integration
+/// with walkers' bodies on the deck at its next step.
 pub struct Excitation<'a> {
     pub start: Start,
     pub footfalls: &'a [Footfall],
-    pub with: TimeGrid,
+    pub with: Option<TimeGrid>,
     pub without: TimeGrid,
     pub cancel: Option<&'a AtomicBool>,
 }
@@ -63,14 +64,16 @@ pub fn with_and_without(
         footfalls: excitation.footfalls,
         cancel: excitation.cancel,
     };
+    let with = (attachments.any())
+        .then(|| (excitation.with).unwrap_or_else(|| excitation.without.clone()));
     let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
-    if !attachments.any() {
+    let Some(with) = with else {
         return Ok((bare, None));
-    }
+    };
     if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
         return Err(SolveError::Cancelled);
     }
-    let out = analyse(input, excitation.with, &arm, attachments)?;
+    let out = analyse(input, with, &arm, attachments)?;
     let mut result = AttachedResult {
         without: bare.analysed.results,
         factors_dropped: out.factors_dropped.map(String::from),

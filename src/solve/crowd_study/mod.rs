@@ -178,7 +178,7 @@ pub fn respond(
     let excitation = jobs::Excitation {
         start: Start::Equilibrium,
         footfalls: &realisation.footfalls,
-        with: grid.clone(),
+        with: None,
         without: grid,
         cancel: record.cancel,
     };
