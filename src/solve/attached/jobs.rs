@@ -35,13 +35,14 @@ pub fn dampers(scenario: &Scenario) -> Vec<Fixed> {
         .collect()
 }
 
-/// One excitation: the footfalls from `start`, the grid with the attachments (whose nodes
-/// may include the bodies' exits) and the grid without; `cancel` stops the integration with
-/// walkers' bodies on the deck at its next step.
+/// One excitation: the footfalls from `start`, the grid without the attachments and, when
+/// it differs, the grid with them (whose nodes may include the bodies' exits; `None` is a
+/// copy of `without`, made only if anything is attached); `cancel` stops the integration
+/// with walkers' bodies on the deck at its next step.
 pub struct Excitation<'a> {
     pub start: Start,
     pub footfalls: &'a [Footfall],
-    pub with: TimeGrid,
+    pub with: Option<TimeGrid>,
     pub without: TimeGrid,
     pub cancel: Option<&'a AtomicBool>,
 }
@@ -69,8 +70,15 @@ pub fn with_and_without(
         let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
         return Ok((bare, None));
     }
-    let without = if scenario.analysis.comparison {
-        let bare = frameworks::analyse_from(input, excitation.without, &arm)?;
+    // The grid with the attachments, and the bare one when the comparison runs: a copy of
+    // the bare grid only when both run on it.
+    let (with, bare_grid) = match (excitation.with, scenario.analysis.comparison) {
+        (Some(with), comparison) => (with, comparison.then_some(excitation.without)),
+        (None, true) => (excitation.without.clone(), Some(excitation.without)),
+        (None, false) => (excitation.without, None),
+    };
+    let without = if let Some(grid) = bare_grid {
+        let bare = frameworks::analyse_from(input, grid, &arm)?;
         if excitation.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(SolveError::Cancelled);
         }
@@ -78,7 +86,7 @@ pub fn with_and_without(
     } else {
         None
     };
-    let out = analyse(input, excitation.with, &arm, attachments)?;
+    let out = analyse(input, with, &arm, attachments)?;
     let mut result = AttachedResult {
         without,
         factors_dropped: out.factors_dropped.map(String::from),
