@@ -49,13 +49,15 @@
 //! taken implicitly they are stable at any step.
 //!
 //! **Neighbour search.** One pass over the cells around a pedestrian collects its neighbours
-//! within the cutoff, the nearest pedestrian ahead in its lane, and everyone from a body behind
-//! to the end of the look-ahead who may be in a passing lane. The box is as wide as the passing
-//! lanes reach, so a pedestrian whose way is blocked by a slower one weighs the lanes from that
-//! short list, without a second search of the cells.
+//! within the cutoff and everyone from a body behind to the end of the look-ahead who may be
+//! in a passing lane; the nearest pedestrian ahead in its lane is then found in that second,
+//! short list. The box is as wide as the passing lanes reach, so a pedestrian whose way is
+//! blocked by a slower one weighs the lanes from the short list, without a second search of
+//! the cells. The cells' contiguous runs ([`cells`](super::cells)) come with the shift across
+//! the ring's seam, so the separations need no wrapping.
 
 use super::agents::Agents;
-use super::cells::CellList;
+use super::cells::{CellList, Run};
 use super::geometry::{Walls, WallsAt};
 use super::params::SfmParams;
 
@@ -89,10 +91,27 @@ const DIVERGED_SPEED: f64 = 20.0;
 /// The edge repulsion is cut off this many ranges B_w beyond contact.
 const WALL_REACH: f64 = 10.0;
 
+/// The cell list's columns are this many to the cutoff: a neighbour search's box then takes
+/// in about a quarter of a cutoff beyond its ends, where cells a cutoff long took in one.
+const COLUMNS_PER_CUTOFF: f64 = 4.0;
+
+/// Lateral half-width of the neighbour search: the cutoff, or as far as a passing lane
+/// reaches (one's lane, then the far lane and a body), whichever is more, m. It is also the
+/// cell list's row height, so that a search covers two or three rows.
+fn search_side(p: &SfmParams) -> f64 {
+    let two_r = 2.0 * p.radius;
+    let lane = two_r + p.clearance;
+    p.cutoff.max(lane + (lane + LANE_MARGIN + two_r) + two_r)
+}
+
 impl Sfm {
     pub fn new(walls: &Walls, params: &SfmParams) -> Self {
         Sfm {
-            cells: CellList::new(walls, params.cutoff),
+            cells: CellList::new(
+                walls,
+                params.cutoff / COLUMNS_PER_CUTOFF,
+                search_side(params),
+            ),
             vx: Vec::new(),
             vy: Vec::new(),
             side: Vec::new(),
@@ -179,12 +198,14 @@ struct Near {
     dy: f64,
 }
 
-/// Someone from a body behind to the end of the look-ahead: its sorted position and how far
-/// ahead it is along the walking direction of the pedestrian being evaluated.
+/// Someone from a body behind to the end of the look-ahead: its sorted position, how far
+/// ahead it is along the walking direction of the pedestrian being evaluated, and its
+/// lateral separation from that pedestrian.
 #[derive(Debug, Clone, Copy, Default)]
 struct Passing {
     q: u32,
     ahead: f64,
+    dy: f64,
 }
 
 /// One pedestrian's sums over its neighbours: the explicit acceleration and the contact
@@ -260,8 +281,6 @@ struct Kernel<'a> {
     agents: &'a Agents,
     walls: &'a Walls,
     p: &'a SfmParams,
-    len: f64,
-    inv_len: f64,
     two_r: f64,
     rc2: f64,
     inv_b: f64,
@@ -275,8 +294,7 @@ struct Kernel<'a> {
     /// Offsets of the near and far passing lanes from the slower pedestrian, m.
     near: f64,
     far: f64,
-    /// Lateral half-width of the neighbour search: the cutoff, or as far as a passing lane
-    /// reaches (one's lane, then the far lane and a body), whichever is more, m.
+    /// Lateral half-width of the neighbour search ([`search_side`]), m.
     side: f64,
     tan_steer: f64,
     /// exp(−WALL_REACH), the edge repulsion's shift.
@@ -293,8 +311,6 @@ impl<'a> Kernel<'a> {
             agents,
             walls,
             p,
-            len: walls.length(),
-            inv_len: 1.0 / walls.length(),
             two_r,
             rc2: p.cutoff * p.cutoff,
             inv_b,
@@ -304,16 +320,10 @@ impl<'a> Kernel<'a> {
             lane,
             near: lane + LANE_MARGIN,
             far: lane + LANE_MARGIN + two_r,
-            side: p.cutoff.max(lane + (lane + LANE_MARGIN + two_r) + two_r),
+            side: search_side(p),
             tan_steer: p.max_steer.tan(),
             wall_shift: (-WALL_REACH).exp(),
         }
-    }
-
-    /// The separation `to − from` the shortest way round the ring, in [−L/2, L/2].
-    fn dx(&self, from: f64, to: f64) -> f64 {
-        let d = to - from;
-        d - self.len * round(d * self.inv_len)
     }
 
     /// The velocity at the end of the step and the overtaking side of the pedestrian at
@@ -350,37 +360,46 @@ impl<'a> Kernel<'a> {
             kappa_m,
             ..Accum::default()
         };
-        // One branch-free pass: the neighbours within the cutoff go to `near`, the nearest
-        // pedestrian ahead in one's lane (within the look-ahead) is kept, and who may be in a
-        // passing lane goes to `passing`.
+        // One branch-free pass over the contiguous runs of the cells around i: the neighbours
+        // within the cutoff go to `near`, and who may be in a passing lane (from a body behind
+        // to the end of the look-ahead) to `passing`.
         let mut m = 0;
         let mut a = 0;
-        let (mut lead, mut lead_ahead) = (usize::MAX, self.look);
         let reach = prm.cutoff;
         let (back, front) = if sigma > 0.0 {
             (reach, reach.max(self.look))
         } else {
             (reach.max(self.look), reach)
         };
-        for run in g.cover(xi, yi, back, front, self.side) {
-            let first = run.start;
-            for (k, (&xq, &yq)) in g.x[run.clone()].iter().zip(&g.y[run]).enumerate() {
+        for Run { range, shift } in g.cover(xi, yi, back, front, self.side) {
+            let first = range.start;
+            for (k, (&xq, &yq)) in g.x[range.clone()].iter().zip(&g.y[range]).enumerate() {
                 let q = first + k;
-                let dx = self.dx(xi, xq);
+                let dx = (xq - xi) + shift;
                 let dy = yq - yi;
                 let ahead = sigma * dx;
-                let closer = (ahead > 0.0) & (ahead < lead_ahead) & (dy.abs() < self.lane);
-                lead_ahead = if closer { ahead } else { lead_ahead };
-                lead = if closer { q } else { lead };
+                let other = q != p;
                 near[m] = Near {
                     q: q as u32,
                     dx,
                     dy,
                 };
-                m += ((dx * dx + dy * dy < self.rc2) & (q != p)) as usize;
-                passing[a] = Passing { q: q as u32, ahead };
-                a += ((ahead >= -self.two_r) & (ahead <= self.look) & (q != p)) as usize;
+                m += ((dx * dx + dy * dy < self.rc2) & other) as usize;
+                passing[a] = Passing {
+                    q: q as u32,
+                    ahead,
+                    dy,
+                };
+                a += ((ahead >= -self.two_r) & (ahead <= self.look) & other) as usize;
             }
+        }
+        // The nearest pedestrian ahead in one's lane within the look-ahead, the first in the
+        // pass's order among equals.
+        let (mut lead, mut lead_ahead) = (usize::MAX, self.look);
+        for &Passing { q, ahead, dy } in &passing[..a] {
+            let closer = (ahead > 0.0) & (ahead < lead_ahead) & (dy.abs() < self.lane);
+            lead_ahead = if closer { ahead } else { lead_ahead };
+            lead = if closer { q as usize } else { lead };
         }
         acc.interact(self, sigma, vxi, vyi, &near[..m]);
         // Deck edges A (below) and C (above), at their perpendicular distances.
@@ -479,7 +498,7 @@ impl<'a> Kernel<'a> {
         });
         // Who is in a lane, from a body behind to the end of the look-ahead: the slowest
         // speed along one's walking direction ahead, −∞ (closed) for someone alongside.
-        for &Passing { q, ahead } in passing {
+        for &Passing { q, ahead, .. } in passing {
             let q = q as usize;
             let u = if ahead <= two_r {
                 f64::NEG_INFINITY
@@ -539,13 +558,6 @@ impl<'a> Kernel<'a> {
             if best.is_multiple_of(2) { -1 } else { 1 },
         )
     }
-}
-
-/// The nearest integer to `v` (|v| < 2⁵¹), ties to even, by pure arithmetic: the baseline
-/// x86-64 target has no rounding instruction.
-fn round(v: f64) -> f64 {
-    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵²: sums have an ulp of 1
-    (v + ROUND) - ROUND
 }
 
 /// e^x to 1e-15 relative, by pure arithmetic: faster than the C library's `exp` and the same
