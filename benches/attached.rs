@@ -14,6 +14,10 @@
 //! The realisation itself (the Social Force simulation) is `crowd`'s `realisation/bumerang_1.0`:
 //! a crowd job is that plus the structural part.
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use fbs::model::{Checked, LoadCase, Scenario};
 use fbs::plan::crowd_size;

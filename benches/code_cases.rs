@@ -3,6 +3,10 @@
 //! mode, three methods at three points). The UK NA walkers and joggers are integrated in time
 //! on five lines each, so they dominate. Then the same with one tuned mass damper.
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 
 #[path = "../tests/support/bumerang_code_cases.rs"]

@@ -13,6 +13,10 @@
 //!   body follows its simulated heel strikes over the deck, and the structure also runs
 //!   without them for the report's comparison.
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use fbs::model::{Checked, Scenario};
 use fbs::plan::crowd_size;

@@ -11,6 +11,10 @@
 //!   cost against the deck's length and the density, and a study's wall time against its runs
 //!   (5 s warm-up + 15 s, the fastest of three timings each).
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::time::Instant;
 
 use fbs::solve::crowd::{Population, SfmParams, Walls};

@@ -2,6 +2,10 @@
 //! 1,000 sections and 3 modes), formatting it, and hostile inputs whose parse time must grow
 //! linearly with their size (doubling the input doubles the time, no backtracking blow-up).
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::fmt::Write as _;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};

@@ -2,6 +2,10 @@
 //! edit — apply the edit, parse, check, index the names, convert the diagnostics, look up
 //! `fbs.toml` — with a target of 5 ms.
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::path::Path;
 use std::str::FromStr;
 

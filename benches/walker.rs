@@ -6,6 +6,10 @@
 //! with a Den Hartog damper (μ = 2 % on the coupled effective mass at C of S22), with the
 //! walker's body (human–structure interaction), and with both.
 
+// The binary's allocator (src/main.rs), so that the benches time what `fbs` runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use fbs::model::{Checked, LoadCase, Scenario};
 use fbs::plan::Job;
