@@ -311,8 +311,14 @@ fn analysis(s: &Scenario) -> String {
             )
         })
         .collect();
+    // `comparison off` changes what runs only when something is attached (else W111).
+    let alone = if !s.analysis.comparison && s.attaches() {
+        "; with the dampers and bodies only, no bare comparison (`comparison off`)"
+    } else {
+        ""
+    };
     format!(
-        "{} at {}, time step {}",
+        "{} at {}, time step {}{alone}",
         methods.join(", "),
         responses.join(", "),
         time_step(s)

@@ -284,6 +284,14 @@ fn without_the_comparison_every_report_shows_the_responses_with_the_oscillators_
             "{format:?}"
         );
     }
+    // `fbs check` says so too, on its analysis line.
+    let summary = fbs::summary::summary(&loaded);
+    let analysis = (summary.lines()).find(|l| l.contains("time step")).unwrap();
+    assert!(
+        analysis.ends_with("no bare comparison (`comparison off`)"),
+        "{analysis}"
+    );
+    assert!(!fbs::summary::summary(&short_example()).contains("comparison"));
     let html = fbs::report::render(&report, fbs::report::Format::Html, false);
     assert!(html.contains("with the dampers (the bare structure's is not computed"));
     assert!(!html.contains("without dampers"));
