@@ -261,7 +261,7 @@ pub struct Analysis {
     pub variation: Vec<Vary>,
     /// Whether a job with dampers or interaction also runs on the bare structure, for the
     /// reports' side-by-side comparison (`comparison on`, the default); `comparison off` runs
-    /// only the structure with them, at half the cost.
+    /// only the structure with them, saving the bare integration (not the crowd simulation).
     pub comparison: bool,
 }
 
