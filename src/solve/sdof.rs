@@ -105,17 +105,17 @@ fn phi_functions(z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
     }
 }
 
-/// Coefficients per distinct step length. A grid has few (a single walker's has four or five),
-/// so a linear scan beats hashing.
+/// Coefficients per oscillator and distinct step length. A grid has few step lengths (a single
+/// walker's has four or five) and a job few oscillators, so a linear scan beats hashing.
 #[derive(Debug, Default)]
 pub struct StepCache {
-    entries: Vec<(u64, Step)>,
+    entries: Vec<([u64; 3], Step)>,
 }
 
 impl StepCache {
-    /// The step for `osc` and `h`; the cache serves one oscillator (call [`Self::clear`] between).
+    /// The step for `osc` and `h`.
     pub fn get(&mut self, osc: Oscillator, h: f64) -> Step {
-        let key = h.to_bits();
+        let key = [h.to_bits(), osc.omega.to_bits(), osc.damping.to_bits()];
         if let Some((_, step)) = self.entries.iter().find(|(k, _)| *k == key) {
             return *step;
         }
@@ -175,24 +175,36 @@ impl ModalResponse {
 
 /// Integrates `osc` from rest under each of `forces` (e.g. a mode's bending and coupled
 /// forces), two at a time: both share the step coefficients and one dependency chain.
-///
-/// Within a run of equal steps the recurrence is carried on the shifted state
-/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
-/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
 pub fn integrate_all(
     osc: Oscillator,
     grid: &TimeGrid,
     forces: Vec<Vec<f64>>,
     cache: &mut StepCache,
 ) -> Vec<ModalResponse> {
-    let n = grid.len();
     cache.clear();
-    let mut out = Vec::with_capacity(forces.len());
-    let mut forces = forces.into_iter();
+    integrate_each(forces.into_iter().map(|f| (osc, f)).collect(), grid, cache)
+}
+
+/// Integrates each oscillator of `lanes` from rest under its force, two at a time in one
+/// dependency chain (see [`integrate_all`]; the oscillators need not be the same).
+///
+/// Within a run of equal steps the recurrence is carried on the shifted state
+/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
+/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
+pub fn integrate_each(
+    lanes: Vec<(Oscillator, Vec<f64>)>,
+    grid: &TimeGrid,
+    cache: &mut StepCache,
+) -> Vec<ModalResponse> {
+    let n = grid.len();
+    let mut out = Vec::with_capacity(lanes.len());
+    let mut lanes = lanes.into_iter();
     loop {
-        match (forces.next(), forces.next()) {
-            (Some(f0), Some(f1)) => out.extend(integrate_lanes(osc, grid, [f0, f1], cache)),
-            (Some(f0), None) => out.extend(integrate_lanes(osc, grid, [f0], cache)),
+        match (lanes.next(), lanes.next()) {
+            (Some((o0, f0)), Some((o1, f1))) => {
+                out.extend(integrate_lanes([o0, o1], grid, [f0, f1], cache))
+            }
+            (Some((o0, f0)), None) => out.extend(integrate_lanes([o0], grid, [f0], cache)),
             _ => break,
         }
     }
@@ -200,9 +212,9 @@ pub fn integrate_all(
     out
 }
 
-/// [`integrate_all`] for `L` forces at once; each force array becomes its acceleration.
+/// [`integrate_each`] for `L` oscillators at once; each force array becomes its acceleration.
 fn integrate_lanes<const L: usize>(
-    osc: Oscillator,
+    osc: [Oscillator; L],
     grid: &TimeGrid,
     mut forces: [Vec<f64>; L],
     cache: &mut StepCache,
@@ -216,7 +228,7 @@ fn integrate_lanes<const L: usize>(
     let mut v: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut x = [[0.0; 2]; L];
     for run in &grid.runs {
-        let kernel = Kernel::new(&cache.get(osc, run.h));
+        let kernel = Kernel::new(osc.map(|osc| cache.get(osc, run.h)));
         let nodes = run.first..run.first + run.steps + 1;
         let f = std::array::from_fn(|l| &forces[l][nodes.clone()]);
         let mut qs = q.each_mut().map(|q| &mut q[nodes.clone()]);
@@ -226,44 +238,46 @@ fn integrate_lanes<const L: usize>(
     // The force arrays become the accelerations, q̈ = f − 2ξω q̇ − ω² q.
     for l in 0..L {
         for ((f, &q), &v) in forces[l].iter_mut().zip(&q[l]).zip(&v[l]) {
-            *f = osc.acceleration(*f, q, v);
+            *f = osc[l].acceleration(*f, q, v);
         }
     }
-    let mut lanes = q.into_iter().zip(v).zip(forces);
+    let mut lanes = q.into_iter().zip(v).zip(forces).zip(osc);
     std::array::from_fn(|_| {
-        let ((q, v), a) = lanes.next().expect("L lanes");
+        let (((q, v), a), osc) = lanes.next().expect("L lanes");
         ModalResponse { osc, q, v, a }
     })
 }
 
-/// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars:
+/// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars, per lane:
 /// y_{n+1} = Φ y_n + k f_n and y_{n+2} = Φ² y_n + Φk f_n + k f_{n+1}, k = ΦΓ₁ + Γ₀.
-struct Kernel {
-    phi: [f64; 4],
-    phi2: [f64; 4],
-    k: [f64; 2],
-    phik: [f64; 2],
-    g1: [f64; 2],
+struct Kernel<const L: usize> {
+    phi: [[f64; 4]; L],
+    phi2: [[f64; 4]; L],
+    k: [[f64; 2]; L],
+    phik: [[f64; 2]; L],
+    g1: [[f64; 2]; L],
 }
 
-impl Kernel {
-    fn new(step: &Step) -> Kernel {
-        let k = step.phi * step.g1 + step.g0;
-        let (phi2, phik) = (step.phi * step.phi, step.phi * k);
+impl<const L: usize> Kernel<L> {
+    fn new(steps: [Step; L]) -> Self {
         let m = |a: Matrix2<f64>| [a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]];
+        let k = steps.map(|step| step.phi * step.g1 + step.g0);
         Kernel {
-            phi: m(step.phi),
-            phi2: m(phi2),
-            k: [k[0], k[1]],
-            phik: [phik[0], phik[1]],
-            g1: [step.g1[0], step.g1[1]],
+            phi: steps.map(|step| m(step.phi)),
+            phi2: steps.map(|step| m(step.phi * step.phi)),
+            k: k.map(|k| [k[0], k[1]]),
+            phik: std::array::from_fn(|l| {
+                let phik = steps[l].phi * k[l];
+                [phik[0], phik[1]]
+            }),
+            g1: steps.map(|step| [step.g1[0], step.g1[1]]),
         }
     }
 
     /// Carries the states `x` of each lane at the first node of the run through its other
     /// nodes (`f` holds each lane's run nodes, first included), appending them to `q` and `v`,
     /// and returns the states at the last.
-    fn run<const L: usize>(
+    fn run(
         &self,
         x: [[f64; 2]; L],
         f: [&[f64]; L],
@@ -271,18 +285,21 @@ impl Kernel {
         v: &mut [&mut [f64]; L],
     ) -> [[f64; 2]; L] {
         let Kernel {
-            phi: p,
-            phi2: r,
+            phi,
+            phi2,
             k,
             phik,
             g1,
-        } = *self;
-        let mut y: [[f64; 2]; L] =
-            std::array::from_fn(|l| [x[l][0] - g1[0] * f[l][0], x[l][1] - g1[1] * f[l][0]]);
+        } = self;
+        let mut y: [[f64; 2]; L] = std::array::from_fn(|l| {
+            let g1 = g1[l];
+            [x[l][0] - g1[0] * f[l][0], x[l][1] - g1[1] * f[l][0]]
+        });
         let steps = f[0].len() - 1;
         let mut m = 0;
         while m + 2 <= steps {
             for l in 0..L {
+                let (p, r, k, phik, g1) = (phi[l], phi2[l], k[l], phik[l], g1[l]);
                 let (f0, f1, f2) = (f[l][m], f[l][m + 1], f[l][m + 2]);
                 let [a, b] = y[l];
                 let once = [
@@ -301,6 +318,7 @@ impl Kernel {
         }
         if m < steps {
             for l in 0..L {
+                let (p, k, g1) = (phi[l], k[l], g1[l]);
                 let (f0, f1) = (f[l][m], f[l][m + 1]);
                 let [a, b] = y[l];
                 q[l][m + 1] = p[0] * a + p[1] * b + k[0] * f0 + g1[0] * f1;

@@ -24,6 +24,7 @@ use serde::Serialize;
 
 use super::bodies::Bodies;
 use super::kernel::{Kernel, Vector};
+use super::poles::{Histories as PoleHistories, Poles};
 use super::{Moving, Occupant, System};
 use crate::solve::SolveError;
 use crate::solve::grid::TimeGrid;
@@ -80,9 +81,18 @@ pub fn integrate(
 ) -> Result<(Vec<Option<ModalResponse>>, Oscillators), SolveError> {
     let all = moving;
     let moving: Vec<&Moving> = all.iter().filter(|m| m.body.mass > 0.0).collect();
+    let poles = moving.is_empty().then(|| Poles::new(system)).flatten();
     let (modal, fixed, peaks, occupants) = if system.fixed.is_empty() && moving.is_empty() {
         let modal = alone(system, forces, grid);
         Some((modal, Vec::new(), Vec::new(), Vec::new()))
+    } else if let Some(poles) = poles {
+        let forces = included_forces(system, forces, grid);
+        let PoleHistories {
+            states,
+            accelerations,
+        } = poles.integrate(system, &forces, grid);
+        let (modal, fixed) = record(system, states, accelerations, &grid.times);
+        Some((modal, fixed, Vec::new(), Vec::new()))
     } else {
         // Fixed-size states for the usual sizes, so that the loops over them unroll.
         macro_rules! sized {
@@ -164,6 +174,23 @@ fn alone(system: &System, forces: Vec<Option<Vec<f64>>>, grid: &TimeGrid) -> Vec
         .collect()
 }
 
+/// The forces of the modes `system` includes, in its order, from those per scenario mode.
+fn included_forces(
+    system: &System,
+    mut forces: Vec<Option<Vec<f64>>>,
+    grid: &TimeGrid,
+) -> Vec<Vec<f64>> {
+    (system.included.iter())
+        .map(|&j| {
+            let f = forces[j]
+                .take()
+                .expect("a force for every mode the framework sees");
+            assert_eq!(f.len(), grid.len(), "one force value per node");
+            f
+        })
+        .collect()
+}
+
 type Run = (
     Vec<ModalResponse>,
     Vec<FixedResponse>,
@@ -191,19 +218,11 @@ impl<'a, X: Vector> Stepper<'a, X> {
     fn new(
         system: &'a System<'a>,
         moving: &'a [&'a Moving],
-        mut forces: Vec<Option<Vec<f64>>>,
+        forces: Vec<Option<Vec<f64>>>,
         grid: &'a TimeGrid,
         cancel: Option<&'a AtomicBool>,
     ) -> Self {
-        let forces: Vec<Vec<f64>> = (system.included.iter())
-            .map(|&j| {
-                let f = forces[j]
-                    .take()
-                    .expect("a force for every mode the framework sees");
-                assert_eq!(f.len(), grid.len(), "one force value per node");
-                f
-            })
-            .collect();
+        let forces = included_forces(system, forces, grid);
         let forces = (0..grid.len())
             .flat_map(|n| forces.iter().map(move |f| f[n]))
             .collect();
@@ -286,7 +305,18 @@ impl<'a, X: Vector> Stepper<'a, X> {
             }
         }
         let occupants = self.bodies.occupants(times);
-        let (modal, fixed) = record(system, &states, &accelerations, times);
+        // One history per state component and per mode.
+        let histories = |flat: &[f64], count: usize| -> Vec<Vec<f64>> {
+            let mut out = vec![vec![0.0; nodes]; count];
+            for (n, values) in flat.chunks_exact(count).enumerate() {
+                for (history, &value) in out.iter_mut().zip(values) {
+                    history[n] = value;
+                }
+            }
+            out
+        };
+        let (states, accelerations) = (histories(&states, s), histories(&accelerations, m));
+        let (modal, fixed) = record(system, states, accelerations, times);
         Some((modal, fixed, self.bodies.into_peaks(), occupants))
     }
 }
@@ -329,27 +359,15 @@ pub(super) fn cached<T>(cache: &mut Vec<(u64, T)>, h: f64, make: impl FnOnce(f64
         })
 }
 
-/// The modal responses and the fixed oscillators' from the state and the modal accelerations
-/// at every node (node after node), by passes over histories.
+/// The modal responses and the fixed oscillators' from the histories of the state components
+/// and of the modal accelerations, by passes over them.
 fn record(
     system: &System,
-    states: &[f64],
-    accelerations: &[f64],
+    mut x: Vec<Vec<f64>>,
+    accelerations: Vec<Vec<f64>>,
     times: &[f64],
 ) -> (Vec<ModalResponse>, Vec<FixedResponse>) {
     let (m, dofs) = (system.m(), system.dofs());
-    // One history per state component and per mode.
-    let histories = |flat: &[f64], count: usize| -> Vec<Vec<f64>> {
-        let mut out = vec![vec![0.0; times.len()]; count];
-        for (n, values) in flat.chunks_exact(count).enumerate() {
-            for (history, &value) in out.iter_mut().zip(values) {
-                history[n] = value;
-            }
-        }
-        out
-    };
-    let mut x = histories(states, system.size());
-    let accelerations = histories(accelerations, m);
     let fixed = (system.fixed.iter().enumerate())
         .map(|(i, fixed)| {
             let (osc, psi) = (&fixed.oscillator, &fixed.shape);

@@ -88,6 +88,7 @@ pub mod human;
 pub mod integrate;
 pub mod jobs;
 mod kernel;
+mod poles;
 pub mod system;
 pub mod track;
 pub mod tuning;

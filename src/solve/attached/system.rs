@@ -325,7 +325,7 @@ impl<'a> System<'a> {
     }
 
     /// A' = T A T⁻¹ and B' = T B, T taking (q, z, q̇, ż) to (q, r, q̇, ṙ).
-    fn relative(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+    pub(super) fn relative(&self) -> (DMatrix<f64>, DMatrix<f64>) {
         let (m, n, s) = (self.m(), self.dofs(), self.size());
         let mut t = DMatrix::identity(s, s);
         let mut inverse = DMatrix::identity(s, s);
@@ -546,7 +546,7 @@ pub struct FixedAt {
 
 /// A null vector of A − λI by inverse iteration from a fixed start (λ moved off the
 /// eigenvalue by a relative 1e-10 so that the factorisation exists).
-fn null_vector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
+pub(super) fn null_vector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
     let size = a.nrows();
     let shift = lambda + Complex::new(1e-10 * lambda.norm().max(1e-300), 0.0);
     let lhs = a.map(|x| Complex::new(x, 0.0)) - DMatrix::from_diagonal_element(size, size, shift);
