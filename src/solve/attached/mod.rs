@@ -67,10 +67,14 @@
 //! structure's frequency-response functions with and without the dampers ([`System::frf`]).
 //!
 //! **Cost** (criterion medians on the 2-core machine, `benches/walker.rs`, `benches/crowd.rs`).
-//! One damper makes a walker's crossing about three times as dear as with nothing attached
-//! (0.89 ms against 0.29 ms, both frameworks, the damper's stroke and force included): each
-//! framework's state grows from one mode's two components to four, and every step is a
-//! dense product with the transition matrix. A moving body costs about 96 instructions a step
+//! With fixed oscillators only, each framework is integrated in the coordinates of its poles
+//! ([`poles`]): one damper on one mode is two modal oscillators where the mode alone is one,
+//! and the state a fixed combination of their responses. A walker's crossing with one damper
+//! runs 6.75 M instructions against 3.25 M with nothing attached (2.1×; 10.0 M before, with
+//! the transition's dense product every step), the damper's stroke and force included; in
+//! time it is still about three times the plain one on the loaded machine (0.9–1.0 ms against
+//! 0.29–0.33 ms a crossing over 1 000 of them), the first touch of the extra histories' fresh
+//! pages being a fifth of it (`perf`). A moving body costs about 96 instructions a step
 //! and a framework (its shapes are quadratics in time between track points and sections,
 //! [`System::moving_shape`]), so that a 1 ped/m² crowd job (264 bodies on the Bumerang-like
 //! deck, 20 s + 120 s, Social Force included) takes 0.63 s with interaction against 0.38 s
@@ -88,7 +92,7 @@ pub mod human;
 pub mod integrate;
 pub mod jobs;
 mod kernel;
-mod poles;
+pub mod poles;
 pub mod system;
 pub mod track;
 pub mod tuning;

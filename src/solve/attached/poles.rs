@@ -32,11 +32,11 @@ use crate::solve::sdof::{self, Oscillator, StepCache};
 
 /// Largest condition number 1 / |l_k v_k| (unit eigenvectors) of a pole: rounding in the
 /// state grows by it, so 1e4 keeps the results within about 1e-12 of the transition's.
-const CONDITION_LIMIT: f64 = 1e4;
+pub const CONDITION_LIMIT: f64 = 1e4;
 
 /// Largest damping ratio of a pole: the oscillator's exact step divides by its damped
 /// frequency (Sylvester's formula, [`sdof::Step::new`]), which vanishes at critical damping.
-const DAMPING_LIMIT: f64 = 0.9;
+pub const DAMPING_LIMIT: f64 = 0.9;
 
 /// Nodes per block when the state is formed from the lanes.
 const BLOCK: usize = 512;
