@@ -71,11 +71,11 @@
 //! ([`poles`]): one damper on one mode is two modal oscillators where the mode alone is one,
 //! and the state a fixed combination of their responses. A walker's crossing with one damper
 //! runs 6.75 M instructions against 3.25 M with nothing attached (2.1×; 10.0 M before, with
-//! the transition's dense product every step), the damper's stroke and force included; in
-//! time it is still about three times the plain one on the loaded machine (0.9–1.0 ms against
-//! 0.29–0.33 ms a crossing over 1 000 of them), the first touch of the extra histories' fresh
-//! pages being a fifth of it (`perf`). A moving body costs about 96 instructions a step
-//! and a framework (its shapes are quadratics in time between track points and sections,
+//! the transition's dense product every step), the damper's stroke and force included; its
+//! criterion median is 0.50 ms against 0.24 ms (2.06×; 0.89 ms against 0.29 ms before) and
+//! 0.30 ms for the job of [`crate::solve::run_job`] (1.7×), on the loaded machine. A moving
+//! body costs about 96 instructions a step and a framework (its shapes are quadratics in time
+//! between track points and sections,
 //! [`System::moving_shape`]), so that a 1 ped/m² crowd job (264 bodies on the Bumerang-like
 //! deck, 20 s + 120 s, Social Force included) takes 0.63 s with interaction against 0.38 s
 //! without.
