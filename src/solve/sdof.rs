@@ -105,17 +105,17 @@ fn phi_functions(z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
     }
 }
 
-/// Coefficients per distinct step length. A grid has few (a single walker's has four or five),
-/// so a linear scan beats hashing.
+/// Coefficients per oscillator and distinct step length. A grid has few step lengths (a single
+/// walker's has four or five) and a job few oscillators, so a linear scan beats hashing.
 #[derive(Debug, Default)]
 pub struct StepCache {
-    entries: Vec<(u64, Step)>,
+    entries: Vec<([u64; 3], Step)>,
 }
 
 impl StepCache {
-    /// The step for `osc` and `h`; the cache serves one oscillator (call [`Self::clear`] between).
+    /// The step for `osc` and `h`.
     pub fn get(&mut self, osc: Oscillator, h: f64) -> Step {
-        let key = h.to_bits();
+        let key = [h.to_bits(), osc.omega.to_bits(), osc.damping.to_bits()];
         if let Some((_, step)) = self.entries.iter().find(|(k, _)| *k == key) {
             return *step;
         }
@@ -175,24 +175,36 @@ impl ModalResponse {
 
 /// Integrates `osc` from rest under each of `forces` (e.g. a mode's bending and coupled
 /// forces), two at a time: both share the step coefficients and one dependency chain.
-///
-/// Within a run of equal steps the recurrence is carried on the shifted state
-/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
-/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
 pub fn integrate_all(
     osc: Oscillator,
     grid: &TimeGrid,
     forces: Vec<Vec<f64>>,
     cache: &mut StepCache,
 ) -> Vec<ModalResponse> {
-    let n = grid.len();
     cache.clear();
-    let mut out = Vec::with_capacity(forces.len());
-    let mut forces = forces.into_iter();
+    integrate_each(forces.into_iter().map(|f| (osc, f)).collect(), grid, cache)
+}
+
+/// Integrates each oscillator of `lanes` from rest under its force, two at a time in one
+/// dependency chain (see [`integrate_all`]; the oscillators need not be the same).
+///
+/// Within a run of equal steps the recurrence is carried on the shifted state
+/// y_n = x_n − Γ₁ f_n, for which y_{n+1} = Φ y_n + (ΦΓ₁ + Γ₀) f_n, two steps at a time
+/// (y_{n+2} = Φ² y_n + …): the same exact solution with half the dependency chain per step.
+pub fn integrate_each(
+    lanes: Vec<(Oscillator, Vec<f64>)>,
+    grid: &TimeGrid,
+    cache: &mut StepCache,
+) -> Vec<ModalResponse> {
+    let n = grid.len();
+    let mut out = Vec::with_capacity(lanes.len());
+    let mut lanes = lanes.into_iter();
     loop {
-        match (forces.next(), forces.next()) {
-            (Some(f0), Some(f1)) => out.extend(integrate_lanes(osc, grid, [f0, f1], cache)),
-            (Some(f0), None) => out.extend(integrate_lanes(osc, grid, [f0], cache)),
+        match (lanes.next(), lanes.next()) {
+            (Some((o0, f0)), Some((o1, f1))) => {
+                out.extend(integrate_lanes([o0, o1], grid, [f0, f1], cache))
+            }
+            (Some((o0, f0)), None) => out.extend(integrate_lanes([o0], grid, [f0], cache)),
             _ => break,
         }
     }
@@ -200,10 +212,11 @@ pub fn integrate_all(
     out
 }
 
-/// [`integrate_all`] for `L` forces at once; each force array becomes its acceleration,
-/// q̈ = f − 2ξω q̇ − ω² q, node by node as the recurrence reaches it (one pass over the grid).
+/// [`integrate_each`] for `L` oscillators at once; each force array becomes its
+/// acceleration, q̈ = f − 2ξω q̇ − ω² q, node by node as the recurrence reaches it (one pass
+/// over the grid).
 fn integrate_lanes<const L: usize>(
-    osc: Oscillator,
+    osc: [Oscillator; L],
     grid: &TimeGrid,
     mut forces: [Vec<f64>; L],
     cache: &mut StepCache,
@@ -212,29 +225,29 @@ fn integrate_lanes<const L: usize>(
     for f in &forces {
         assert_eq!(f.len(), n, "one force value per node");
     }
-    let accel = Accel::of(osc);
+    let accel = osc.map(Accel::of);
     // From rest: q = q̇ = 0 at the first node; each run fills in its other nodes.
     let mut q: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut v: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut x = [[0.0; 2]; L];
     // The force at the first node of the next run (its array slot holds q̈ once reached).
     let mut f0: [f64; L] = std::array::from_fn(|l| forces[l][0]);
-    for (f, &f0) in forces.iter_mut().zip(&f0) {
+    for ((f, &f0), accel) in forces.iter_mut().zip(&f0).zip(accel) {
         f[0] = accel.at(f0, 0.0, 0.0);
     }
     for run in &grid.runs {
-        let kernel = Kernel::new(&cache.get(osc, run.h));
+        let kernel = Kernel::new(osc.map(|osc| cache.get(osc, run.h)), accel);
         let nodes = run.first..run.first + run.steps + 1;
         let lanes = Lanes {
             f: forces.each_mut().map(|f| &mut f[nodes.clone()]),
             q: q.each_mut().map(|q| &mut q[nodes.clone()]),
             v: v.each_mut().map(|v| &mut v[nodes.clone()]),
         };
-        (x, f0) = kernel.run(x, f0, lanes, accel);
+        (x, f0) = kernel.run(x, f0, lanes);
     }
-    let mut lanes = q.into_iter().zip(v).zip(forces);
+    let mut lanes = q.into_iter().zip(v).zip(forces).zip(osc);
     std::array::from_fn(|_| {
-        let ((q, v), a) = lanes.next().expect("L lanes");
+        let (((q, v), a), osc) = lanes.next().expect("L lanes");
         ModalResponse { osc, q, v, a }
     })
 }
@@ -269,58 +282,65 @@ struct Lanes<'a, const L: usize> {
     v: [&'a mut [f64]; L],
 }
 
-/// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars:
+/// One run's recurrence on the shifted state y_n = x_n − Γ₁ f_n, in plain scalars, per lane:
 /// y_{n+1} = Φ y_n + k f_n and y_{n+2} = Φ² y_n + Φk f_n + k f_{n+1}, k = ΦΓ₁ + Γ₀.
-struct Kernel {
-    phi: [f64; 4],
-    phi2: [f64; 4],
-    k: [f64; 2],
-    phik: [f64; 2],
-    g1: [f64; 2],
+struct Kernel<const L: usize> {
+    phi: [[f64; 4]; L],
+    phi2: [[f64; 4]; L],
+    k: [[f64; 2]; L],
+    phik: [[f64; 2]; L],
+    g1: [[f64; 2]; L],
+    accel: [Accel; L],
 }
 
-impl Kernel {
-    fn new(step: &Step) -> Kernel {
-        let k = step.phi * step.g1 + step.g0;
-        let (phi2, phik) = (step.phi * step.phi, step.phi * k);
+impl<const L: usize> Kernel<L> {
+    fn new(steps: [Step; L], accel: [Accel; L]) -> Self {
         let m = |a: Matrix2<f64>| [a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]];
+        let k = steps.map(|step| step.phi * step.g1 + step.g0);
         Kernel {
-            phi: m(step.phi),
-            phi2: m(phi2),
-            k: [k[0], k[1]],
-            phik: [phik[0], phik[1]],
-            g1: [step.g1[0], step.g1[1]],
+            phi: steps.map(|step| m(step.phi)),
+            phi2: steps.map(|step| m(step.phi * step.phi)),
+            k: k.map(|k| [k[0], k[1]]),
+            phik: std::array::from_fn(|l| {
+                let phik = steps[l].phi * k[l];
+                [phik[0], phik[1]]
+            }),
+            g1: steps.map(|step| [step.g1[0], step.g1[1]]),
+            accel,
         }
     }
 
     /// Carries the states `x` of each lane at the first node of the run, under the forces
     /// `f0` there, through its other nodes, filling in q, q̇ and q̈ (over the force), and
     /// returns the states and forces at the last node.
-    fn run<const L: usize>(
+    fn run(
         &self,
         x: [[f64; 2]; L],
         mut f0: [f64; L],
         lanes: Lanes<L>,
-        accel: Accel,
     ) -> ([[f64; 2]; L], [f64; L]) {
         let Kernel {
-            phi: p,
-            phi2: r,
+            phi,
+            phi2,
             k,
             phik,
             g1,
-        } = *self;
+            accel,
+        } = self;
         let Lanes { f, q, v } = lanes;
         let nodes = f[0].len();
         for l in 0..L {
             assert!(f[l].len() == nodes && q[l].len() == nodes && v[l].len() == nodes);
         }
-        let mut y: [[f64; 2]; L] =
-            std::array::from_fn(|l| [x[l][0] - g1[0] * f0[l], x[l][1] - g1[1] * f0[l]]);
+        let mut y: [[f64; 2]; L] = std::array::from_fn(|l| {
+            let g1 = g1[l];
+            [x[l][0] - g1[0] * f0[l], x[l][1] - g1[1] * f0[l]]
+        });
         let steps = nodes - 1;
         let mut m = 0;
         while m + 2 <= steps {
             for l in 0..L {
+                let (p, r, k, phik, g1, accel) = (phi[l], phi2[l], k[l], phik[l], g1[l], accel[l]);
                 let (f1, f2) = (f[l][m + 1], f[l][m + 2]);
                 let [a, b] = y[l];
                 let once = [
@@ -343,12 +363,13 @@ impl Kernel {
         }
         if m < steps {
             for l in 0..L {
+                let (p, k, g1) = (phi[l], k[l], g1[l]);
                 let f1 = f[l][m + 1];
                 let [a, b] = y[l];
                 let q1 = p[0] * a + p[1] * b + k[0] * f0[l] + g1[0] * f1;
                 let v1 = p[2] * a + p[3] * b + k[1] * f0[l] + g1[1] * f1;
                 (q[l][m + 1], v[l][m + 1]) = (q1, v1);
-                f[l][m + 1] = accel.at(f1, q1, v1);
+                f[l][m + 1] = accel[l].at(f1, q1, v1);
                 f0[l] = f1;
             }
         }
