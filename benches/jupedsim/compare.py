@@ -43,21 +43,14 @@ def speed(rng: random.Random) -> float:
             return v
 
 
-def free_spot(sim, rng: random.Random, x_range: tuple[float, float]) -> tuple[float, float]:
-    """A position in x_range at least 0.6 m from every pedestrian (or the best of 50 tries)."""
-    best, best_gap = None, -1.0
+def free_spot(sim, rng: random.Random, x_range: tuple[float, float]):
+    """A position in x_range at least 0.6 m from every pedestrian, or None after 50 tries
+    (JuPedSim's SFM pushes a pedestrian placed on top of another through the wall)."""
     for _ in range(50):
         p = (rng.uniform(*x_range), rng.uniform(0.35, WIDTH - 0.35))
-        near = list(sim.agents_in_range(p, 0.6))
-        if not near:
+        if not list(sim.agents_in_range(p, 0.6)):
             return p
-        gap = min(
-            ((q[0] - p[0]) ** 2 + (q[1] - p[1]) ** 2) ** 0.5
-            for q in (sim.agent(i).position for i in near)
-        )
-        if gap > best_gap:
-            best, best_gap = p, gap
-    return best
+    return None
 
 
 def jupedsim_run(seed: int) -> float:
@@ -70,9 +63,12 @@ def jupedsim_run(seed: int) -> float:
     count = round(DENSITY * LENGTH * WIDTH)
 
     def add(x_range):
+        position = free_spot(sim, rng, x_range)
+        if position is None:
+            return  # the entrance is full: tried again 10 steps later
         sim.add_agent(
             jps.SocialForceModelAgentParameters(
-                position=free_spot(sim, rng, x_range),
+                position=position,
                 orientation=(1.0, 0.0),
                 journey_id=journey,
                 stage_id=exit_id,
