@@ -289,21 +289,28 @@ fn checks_apply_to_code_cases() {
 }
 
 #[test]
-fn with_the_tmd_the_area_loads_carry_it_and_the_moving_groups_say_they_do_not() {
+fn with_the_tmd_every_code_case_carries_it() {
     // The TMD of bumerang-tmd.fbs (Den Hartog, μ = 2 %, under C at S22).
     let bare = all();
     let damped = sheets(&bumerang_code_cases::with_tmd()).expect("solves");
     for (b, d) in bare.iter().zip(&damped) {
         match d.model {
             "ukna-walkers" | "ukna-joggers" => {
-                // Computed on the bare structure, and the sheet says why.
-                assert!(d.dampers_not_applied.is_some() && d.without.is_none());
-                assert_eq!(b.governing, d.governing);
+                // `without` is the bare crossing, bit for bit; with the damper, the crossing
+                // in time through the modes and the damper is lower where the bare one
+                // governs.
+                assert_eq!(d.without.as_ref(), Some(&b.governing), "{}", d.name);
+                for method in [Method::Bending, Method::Coupled] {
+                    for point in ["A", "G", "C"] {
+                        let (without, with) =
+                            (governing(b, method, point), governing(d, method, point));
+                        assert!(with < without, "{} {method:?} {point}", d.name);
+                    }
+                }
             }
             _ => {
                 // `without` is the guide's sheet on the bare structure, bit for bit.
                 assert_eq!(d.without.as_ref(), Some(&b.governing), "{}", d.name);
-                assert!(d.dampers_not_applied.is_none());
                 for method in [Method::Bending, Method::Coupled] {
                     for point in ["A", "G", "C"] {
                         let (without, with) =
@@ -350,9 +357,7 @@ fn with_comparison_off_the_code_cases_keep_their_values_with_the_tmd_and_drop_th
             );
             assert!(m.without.is_none());
         }
-        // The area loads compared, the moving groups never did (on the bare structure).
-        let moving = matches!(a.model, "ukna-walkers" | "ukna-joggers");
-        assert_eq!(a.without.is_some(), !moving, "{}", a.name);
-        assert_eq!(a.dampers_not_applied, b.dampers_not_applied);
+        // Every case compared, the moving groups too.
+        assert!(a.without.is_some(), "{}", a.name);
     }
 }

@@ -61,10 +61,10 @@ fn table(
     })
 }
 
-/// Whether a design-code case's results carry the dampers: some damper has mass and the
-/// guide's load is solved with it.
-fn carries_dampers(report: &Report, c: &CodeReport) -> bool {
-    report.dampers.iter().any(|d| d.mass_kg > 0.0) && c.dampers_not_applied.is_none()
+/// Whether the design-code cases' results carry the dampers: some damper has mass (every
+/// guide's load is then solved with them).
+fn carries_dampers(report: &Report) -> bool {
+    report.dampers.iter().any(|d| d.mass_kg > 0.0)
 }
 
 /// Lines that say what is attached: each damper, each case's walking-human model, and why
@@ -138,31 +138,34 @@ pub fn notes(report: &Report) -> Vec<String> {
         ));
     }
     let codes = (report.cases.iter()).filter_map(|c| match c {
-        CaseReport::Code(c) => Some(c),
+        CaseReport::Code(c) if carries_dampers(report) => Some(c),
         _ => None,
     });
-    let (mut damped, mut bare) = (Vec::new(), Vec::new());
+    let (mut area, mut moving) = (Vec::new(), Vec::new());
     for c in codes {
-        if carries_dampers(report, c) {
-            damped.push(c.case.as_str());
-        }
-        if let Some(why) = &c.dampers_not_applied {
-            bare.push(format!(
-                "design-code case {} ({}): without the dampers: {why}",
-                c.case, c.model
-            ));
+        match c.model {
+            "ukna-walkers" | "ukna-joggers" => moving.push(c.case.as_str()),
+            _ => area.push(c.case.as_str()),
         }
     }
-    if !damped.is_empty() {
+    if !area.is_empty() {
         out.push(format!(
             "the design-code cases {} carry the dampers: the guide's load on its mode, solved \
              in the frequency domain with every mode and damper, at the worst forcing frequency \
              of the band where the guide's ψ or k(f) is positive (the guide's frequency, the \
              bare mode's, falls between the two peaks a damper makes)",
-            damped.join(", ")
+            area.join(", ")
         ));
     }
-    out.extend(bare);
+    if !moving.is_empty() {
+        out.push(format!(
+            "the design-code cases {} carry the dampers: NA.2.44.4's force crossing the span on \
+             its mode, integrated in time with every mode and damper, at the mode's frequency \
+             and the structure's worst steady-state frequencies of the band where k(f) is \
+             positive, the largest of these crossings",
+            moving.join(", ")
+        ));
+    }
     out.extend(report.comparison_not_run.clone());
     out
 }
@@ -188,7 +191,7 @@ pub fn codes(report: &Report) -> Option<Comparison> {
     let mut compared = false;
     for case in &report.cases {
         let CaseReport::Code(c) = case else { continue };
-        if !carries_dampers(report, c) {
+        if !carries_dampers(report) {
             continue;
         }
         for with in c.results.iter().filter(|r| r.method != Method::Factors) {

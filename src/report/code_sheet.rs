@@ -22,7 +22,6 @@ pub fn code_report(scenario: &Scenario, sheet: &Sheet) -> CodeReport {
         inputs: rounded(&sheet.inputs),
         results: governing(scenario, &sheet.governing),
         without: sheet.without.as_ref().map(|g| governing(scenario, g)),
-        dampers_not_applied: sheet.dampers_not_applied.map(String::from),
         factors_not_applicable: sheet.factors_not_applicable.map(String::from),
         curves: sheet
             .curves

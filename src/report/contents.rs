@@ -342,9 +342,6 @@ pub struct CodeReport {
     /// structure (`results` are the structure's with the dampers).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub without: Option<Vec<CodeMethodReport>>,
-    /// With dampers on the deck, why this case's values are the bare structure's.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub dampers_not_applied: Option<String>,
     /// With dampers on the deck, why `results` leave out the factor method.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub factors_not_applicable: Option<String>,

@@ -21,6 +21,7 @@
 //! hypotheses, load cases (and walking lines) that the guide requires; modes are not
 //! superposed.
 
+mod crossing;
 pub mod damped;
 pub mod field;
 pub mod harmonic;
@@ -64,10 +65,6 @@ pub struct Sheet {
     /// structure, for the comparison (not with `comparison off`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub without: Option<Vec<Governing>>,
-    /// With dampers on the deck, why this case's values are the bare structure's (UK NA
-    /// walkers and joggers).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub dampers_not_applied: Option<&'static str>,
     /// With dampers on the deck and the factors method asked, why its lines leave it out
     /// ([`crate::solve::attached::FACTORS_DO_NOT_APPLY`]).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -484,7 +481,13 @@ impl<'a> Context<'a> {
                 (Inputs::Hivoss(i), l)
             }
             CodeModel::UknaGroup { group, class, path } => {
-                let (i, l) = ukna::group_lines(self, *group, *class, path.as_ref());
+                let (i, l) =
+                    ukna::group_lines(self, *group, *class, path.as_ref()).map_err(|e| {
+                        SolveError::Case {
+                            case: code.name.clone(),
+                            source: Box::new(e),
+                        }
+                    })?;
                 (Inputs::UknaGroup(i), l)
             }
             CodeModel::UknaCrowd { class } => {
@@ -501,8 +504,7 @@ impl<'a> Context<'a> {
             });
         }
         let damped = !self.dampers.is_empty();
-        let moving = matches!(code.model, CodeModel::UknaGroup { .. });
-        let compared = damped && !moving && self.scenario.analysis.comparison;
+        let compared = damped && self.scenario.analysis.comparison;
         let without = compared.then(|| {
             governing(self.scenario, &lines, |l| {
                 l.without.as_deref().unwrap_or(&l.results)
@@ -517,9 +519,7 @@ impl<'a> Context<'a> {
             inputs,
             governing: governing(self.scenario, &lines, |l| &l.results),
             without,
-            dampers_not_applied: (damped && moving).then_some(MOVING_FORCE_WITHOUT_DAMPERS),
             factors_not_applicable: (damped
-                && !moving
                 && self.scenario.analysis.methods.contains(&Method::Factors))
             .then_some(crate::solve::attached::FACTORS_DO_NOT_APPLY),
             curves: curves(&code.model),
@@ -527,13 +527,6 @@ impl<'a> Context<'a> {
         })
     }
 }
-
-/// Why a UK NA walkers or joggers case is computed on the bare structure when dampers are on
-/// the deck.
-pub const MOVING_FORCE_WITHOUT_DAMPERS: &str = "NA.2.44.4's group is a force moving across \
-     the span, a transient integrated in time on each bare mode (γ reduces it for that \
-     transient); fbs integrates it exactly for one mode, not yet for the modes and dampers \
-     together, so these values are the bare structure's";
 
 /// The load model of a case in words, citing the clause its formula comes from.
 fn load_model(model: &CodeModel, inputs: &Inputs) -> String {
@@ -678,17 +671,7 @@ impl Context<'_> {
     /// the bare structure, so `comparison off` saves nothing here; it drops them all the same,
     /// so that every report of that scenario has the one column "with".
     fn damp(&self, mut line: LoadLine, load: &AreaLoad) -> LoadLine {
-        let shape = |e: f64, z: usize| -> Vec<f64> {
-            (self.scenario.modes.iter())
-                .map(|m| match load.framework {
-                    Framework::Bending => m.phi_w[z],
-                    Framework::Coupled => m.phi_w[z] + e * m.phi_theta[z],
-                })
-                .collect()
-        };
-        let bare = line.results.clone();
-        line.results.retain(|r| r.method != Method::Factors);
-        line.without = self.scenario.analysis.comparison.then_some(bare);
+        self.set_bare_aside(&mut line);
         // No load, no response: every value stays 0, at no particular frequency.
         if line.modal_force == 0.0 {
             return line;
@@ -701,7 +684,9 @@ impl Context<'_> {
         };
         for result in &mut line.results {
             let outputs: Vec<damped::Output> = (result.points.iter())
-                .map(|p| damped::Output::Point(shape(p.e, result.section)))
+                .map(|p| {
+                    damped::Output::Point(self.point_shape(load.framework, p.e, result.section))
+                })
                 .collect();
             for (p, peak) in result.points.iter_mut().zip(peaks(&outputs)) {
                 p.peak_accel = Accel::Value(line.modal_force * peak.value);
@@ -723,6 +708,25 @@ impl Context<'_> {
             .collect();
         line.forcing_band_hz = Some([band.0.min(load.frequency_hz), band.1.max(load.frequency_hz)]);
         line
+    }
+
+    /// The shape per scenario mode of the point at lateral offset `e` of section `z`: φ_w in
+    /// the bending framework, φ_w + e φ_θ in the coupled one (Eq. 16–17).
+    pub(crate) fn point_shape(&self, framework: Framework, e: f64, z: usize) -> Vec<f64> {
+        (self.scenario.modes.iter())
+            .map(|m| match framework {
+                Framework::Bending => m.phi_w[z],
+                Framework::Coupled => m.phi_w[z] + e * m.phi_theta[z],
+            })
+            .collect()
+    }
+
+    /// With dampers on the deck: the line's values so far, the guide's on the bare structure,
+    /// go to `without` (unless `comparison off`), and the factors method is left out.
+    pub(crate) fn set_bare_aside(&self, line: &mut LoadLine) {
+        let bare = line.results.clone();
+        line.results.retain(|r| r.method != Method::Factors);
+        line.without = self.scenario.analysis.comparison.then_some(bare);
     }
 
     /// The index in `Scenario::dampers` of the `i`-th damper of mass.

@@ -740,7 +740,6 @@ fn a_den_hartog_damper_brings_the_peak_to_the_fixed_points() {
                 .flat_map(|g| &g.points)
                 .all(|p| p.peak_accel.is_some())
         );
-        assert!(sheet.dampers_not_applied.is_none());
     }
 }
 
@@ -772,5 +771,125 @@ fn the_damped_response_matches_the_time_domain_systems_frequency_response() {
             "{f}: {here} vs {}",
             h.norm()
         );
+    }
+}
+
+/// The UK NA walkers of class C along G.
+fn ukna_walkers_along_g() -> CodeCase {
+    CodeCase {
+        name: "walkers".into(),
+        model: CodeModel::UknaGroup {
+            group: Group::Walkers,
+            class: UknaClass::C,
+            path: Some(Path::Along {
+                line: DeckLine::G,
+                inset: 0.0,
+            }),
+        },
+    }
+}
+
+#[test]
+fn the_crossing_in_time_converges_to_the_exact_single_mode_value() {
+    // One mode, nothing attached: the crossing integrated on the uniform grid against
+    // `ukna::unit_crossing`, exact for the quadratic |φ| pieces. The only error is the linear
+    // interpolation of sin(ωt)|φ|, second order: a quarter per halving of the step.
+    use crate::solve::attached::{Framework as Seen, System};
+    let s = warren_at(1.9);
+    let (deck, mode) = (&s.deck, &s.modes[0]);
+    let zeros = vec![0.0; deck.sections.len()];
+    let stretches = field::along(deck, &zeros, &mode.phi_w, &zeros);
+    let speed = ukna::speed(Group::Walkers);
+    let osc = Oscillator {
+        omega: mode.omega(),
+        damping: mode.damping,
+    };
+    let exact = ukna::unit_crossing(&stretches, osc, speed);
+    let system = System::new(Seen::Bending, deck, &s.modes, &[]);
+    // Amplitude M: a unit force per unit modal mass, read at a point of unit shape.
+    let shapes = [vec![vec![1.0]]];
+    let error = |steps: f64| {
+        let walk = crossing::Walk {
+            mode: 0,
+            stretches: &stretches,
+            speed,
+            amplitude: system.masses[0],
+        };
+        let peaks =
+            crossing::crossing(&system, &walk, mode.omega(), &shapes, steps).expect("finite");
+        relative(peaks.points[0][0], exact)
+    };
+    let (e16, e32, e64) = (error(16.0), error(32.0), error(64.0));
+    assert!((e16 / e32 - 4.0).abs() < 0.3, "{e16} / {e32}");
+    assert!((e32 / e64 - 4.0).abs() < 0.3, "{e32} / {e64}");
+    assert!(e64.abs() < 1e-3, "{e64}");
+}
+
+/// The peak at G of the line of `framework` with the dampers, and without.
+fn with_and_without_at_g(sheet: &Sheet, framework: Framework) -> (f64, f64) {
+    let l = line(sheet, framework, Mass::Empty, None);
+    let method = match framework {
+        Framework::Bending => Method::Bending,
+        Framework::Coupled => Method::Coupled,
+    };
+    let value = |results: &[MethodResult]| point(results, method, "G").peak_accel.value().unwrap();
+    (value(&l.results), value(l.without.as_ref().unwrap()))
+}
+
+#[test]
+fn a_light_damper_leaves_the_crossing_as_on_the_bare_structure() {
+    // A Den Hartog damper of vanishing mass ratio: the crossing with it tends to the bare
+    // mode's exact value, but for the grid's interpolation error −(2π/64)²/12 (see the test
+    // above), the gap shrinking with μ (−9.6, −1.4, −0.22, −0.09 % at μ = 10⁻⁴ … 10⁻⁷).
+    let interpolation = -(std::f64::consts::TAU / crossing::STEPS_PER_PERIOD).powi(2) / 12.0;
+    let mut last = [f64::INFINITY; 2];
+    for mu in [1e-4, 1e-5, 1e-6, 1e-7] {
+        let s = with_damper(warren_at(1.9), 20, 0.0, mu);
+        let sheet = only(&s, ukna_walkers_along_g());
+        for (i, framework) in [Framework::Bending, Framework::Coupled]
+            .into_iter()
+            .enumerate()
+        {
+            let (with, without) = with_and_without_at_g(&sheet, framework);
+            let gap = relative(with, without);
+            assert!(gap < 0.0 && gap.abs() < last[i], "μ {mu}: {gap}");
+            last[i] = gap.abs();
+        }
+    }
+    assert!(
+        last.iter().all(|g| (g + interpolation).abs() < 2e-4),
+        "{last:?} vs {interpolation}"
+    );
+}
+
+#[test]
+fn a_den_hartog_damper_cuts_the_crossing_below_the_fixed_points() {
+    // ξ = 0.5 %, a Den Hartog damper at midspan: the bare crossing peaks at 0.90 m/s² at G
+    // (the steady state F*/(2ξM) would be 1.76). With the damper, the structure's
+    // steady state is at most the fixed points' height (ω₂/ω)² √(1 + 2/μ) F*/M (see
+    // `a_den_hartog_damper_brings_the_peak_to_the_fixed_points`); the 23 s crossing, long
+    // against the damped structure's decay, comes within 20 % of it (85, 90, 97 % at μ = 1,
+    // 2, 5 %), a quarter of the bare value or less.
+    use crate::solve::attached::tuning;
+    for mu in [0.01, 0.02, 0.05] {
+        let mut s = warren_at(1.9);
+        s.modes[0].damping = 0.005;
+        let s = with_damper(s, 20, 0.0, mu);
+        let sheet = only(&s, ukna_walkers_along_g());
+        let l = line(&sheet, Framework::Coupled, Mass::Empty, None);
+        let (with, without) = with_and_without_at_g(&sheet, Framework::Coupled);
+        let (_, upper) = tuning::fixed_point_frequencies(mu);
+        let bound =
+            upper * upper * tuning::fixed_point_amplification(mu) * l.modal_force / l.modal_mass_kg;
+        assert!(
+            with < bound && with > 0.8 * bound,
+            "μ {mu}: {with} vs {bound}"
+        );
+        assert!(with < 0.26 * without, "μ {mu}: {with} vs {without}");
+        // Not at the bare mode's frequency, a trough of the damped structure.
+        let f = point(&l.results, Method::Coupled, "G").forcing_hz.unwrap();
+        assert!(f > 1.9 * 1.01, "{f}");
+        let d = &l.dampers[0];
+        assert!(d.stroke_m > 0.0 && d.force_n > 0.0 && d.force_n.is_finite());
     }
 }

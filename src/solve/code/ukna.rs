@@ -15,6 +15,7 @@ use super::spline::Spline;
 use super::{AreaLoad, Context, Curve, Framework, LoadLine, Mass, WalkingLine};
 use crate::model::{Group, Path, UknaClass};
 use crate::plan::WalkPath;
+use crate::solve::SolveError;
 use crate::solve::sdof::Oscillator;
 
 /// Group size N of Table NA.7: walkers A 2, B 4, C 8, D 16; joggers A 0, B 1, C 2, D 4.
@@ -330,7 +331,7 @@ fn crossing(
 
 /// The peak modal acceleration under sin(ωt)·|φ(vt)| from rest per unit force and modal
 /// mass, for the crossing and [`RECORD_TAIL`] (see [`harmonic`]).
-fn unit_crossing(stretches: &[Stretch], osc: Oscillator, speed: f64) -> f64 {
+pub(super) fn unit_crossing(stretches: &[Stretch], osc: Oscillator, speed: f64) -> f64 {
     let mut pieces: Vec<Piece> = stretches
         .iter()
         .map(|s| Piece {
@@ -347,12 +348,14 @@ fn unit_crossing(stretches: &[Stretch], osc: Oscillator, speed: f64) -> f64 {
 
 /// Every line of a walkers or joggers case: per mode, framework and walking line. The
 /// bending field does not depend on the line, so its crossing is computed once per mode.
+/// With dampers on the deck each line is integrated with them ([`super::crossing`]), which
+/// fails only on a response that is not finite.
 pub(crate) fn group_lines(
     cx: &Context,
     group: Group,
     class: UknaClass,
     path: Option<&Path>,
-) -> (GroupInputs, Vec<LoadLine>) {
+) -> Result<(GroupInputs, Vec<LoadLine>), SolveError> {
     let deck = cx.deck();
     let (n, f0, v) = (group_size(group, class), force(group), speed(group));
     let lines = walking_lines(cx, path);
@@ -378,32 +381,33 @@ pub(crate) fn group_lines(
         // One integration per distinct envelope |φ| along a line: the bending one serves
         // every line, and the coupled one along G is the same.
         let mut unit: Vec<(Vec<Stretch>, f64)> = Vec::new();
-        let mut response = |stretches: Vec<Stretch>, modal_mass: f64| {
-            let peak = match unit.iter().find(|(s, _)| *s == stretches) {
+        let mut response = |stretches: &[Stretch], modal_mass: f64| {
+            let peak = match unit.iter().find(|(s, _)| s.as_slice() == stretches) {
                 Some((_, peak)) => *peak,
                 None => {
-                    let peak = unit_crossing(&stretches, osc, v);
-                    unit.push((stretches.clone(), peak));
+                    let peak = unit_crossing(stretches, osc, v);
+                    unit.push((stretches.to_vec(), peak));
                     peak
                 }
             };
-            crossing(&stretches, peak, mode.damping, modal_mass, amplitude)
+            crossing(stretches, peak, mode.damping, modal_mass, amplitude)
         };
         for framework in cx.frameworks() {
             let m = cx.field(j, framework);
             let bending = (framework == Framework::Bending).then(|| {
-                response(
-                    field::along(deck, &zeros, &mode.phi_w, &zeros),
-                    m.modal_mass,
-                )
+                let stretches = field::along(deck, &zeros, &mode.phi_w, &zeros);
+                let c = response(&stretches, m.modal_mass);
+                (stretches, c)
             });
             for (walking_line, y) in &lines {
-                let c = match &bending {
-                    Some(b) => Crossing { ..*b },
-                    None => response(
-                        field::along(deck, y, &mode.phi_w, &mode.phi_theta),
-                        m.modal_mass,
-                    ),
+                let coupled;
+                let (stretches, c) = match &bending {
+                    Some((s, b)) => (s, Crossing { ..*b }),
+                    None => {
+                        coupled = field::along(deck, y, &mode.phi_w, &mode.phi_theta);
+                        let c = response(&coupled, m.modal_mass);
+                        (&coupled, c)
+                    }
                 };
                 let line = LoadLine {
                     mode: j,
@@ -430,11 +434,16 @@ pub(crate) fn group_lines(
                     forcing_band_hz: None,
                     dampers: Vec::new(),
                 };
-                out.push(cx.finish(line, coupled_mass, |z| y[z]));
+                let line = cx.finish(line, coupled_mass, |z| y[z]);
+                out.push(if cx.dampers.is_empty() {
+                    line
+                } else {
+                    super::crossing::damp(cx, line, stretches, group, v)?
+                });
             }
         }
     }
-    (inputs, out)
+    Ok((inputs, out))
 }
 
 /// One line per mode and framework: w = 1.8 (F₀/A) k √(γN/λ) over the walkway with the sign
