@@ -151,14 +151,15 @@ impl CellList {
             self.order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        let gather = |dst: &mut Vec<f64>, src: &[f64], order: &[u32]| {
-            dst.clear();
-            dst.extend(order.iter().map(|&i| src[i as usize]));
-        };
-        gather(&mut self.x, x, &self.order);
-        gather(&mut self.y, y, &self.order);
-        gather(&mut self.vx, vx, &self.order);
-        gather(&mut self.vy, vy, &self.order);
+        for dst in [&mut self.x, &mut self.y, &mut self.vx, &mut self.vy] {
+            dst.resize(n, 0.0);
+        }
+        let dst = self.x.iter_mut().zip(&mut self.y);
+        let dst = dst.zip(self.vx.iter_mut().zip(&mut self.vy));
+        for (&i, ((xs, ys), (vxs, vys))) in self.order.iter().zip(dst) {
+            let i = i as usize;
+            (*xs, *ys, *vxs, *vys) = (x[i], y[i], vx[i], vy[i]);
+        }
     }
 
     /// Every agent in the box from station `x − back` to `x + front` (around the ring) and

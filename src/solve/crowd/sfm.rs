@@ -142,22 +142,24 @@ impl Sfm {
                 kernel.velocity(p, &mut self.near, &mut self.passing);
         }
         let dt = params.dt;
-        for (p, &i) in self.cells.order.iter().enumerate() {
+        let (start, end) = (walls.start(), walls.end());
+        let new = self.vx.iter().zip(&self.vy).zip(&self.side);
+        for (&i, ((&vx, &vy), &side)) in self.cells.order.iter().zip(new) {
             let i = i as usize;
-            agents.vx[i] = self.vx[p];
-            agents.vy[i] = self.vy[p];
-            agents.side[i] = self.side[p];
-            agents.x[i] += agents.vx[i] * dt;
-            agents.y[i] += agents.vy[i] * dt;
+            let (x, y) = (agents.x[i] + vx * dt, agents.y[i] + vy * dt);
+            agents.vx[i] = vx;
+            agents.vy[i] = vy;
+            agents.side[i] = side;
+            agents.x[i] = x;
+            agents.y[i] = y;
             // Non-finite, or faster than anyone walks or is pushed: the integration diverged.
-            if !(agents.x[i].is_finite()
-                && agents.y[i].is_finite()
-                && agents.vx[i] * agents.vx[i] + agents.vy[i] * agents.vy[i]
-                    <= DIVERGED_SPEED * DIVERGED_SPEED)
+            if !(x.is_finite()
+                && y.is_finite()
+                && vx * vx + vy * vy <= DIVERGED_SPEED * DIVERGED_SPEED)
             {
                 return Err(NonFinite { agent: i });
             }
-            if agents.x[i] < walls.start() || agents.x[i] >= walls.end() {
+            if x < start || x >= end {
                 agents.x[i] = walls.wrap(agents.x[i]);
                 reenter(agents, i, walls, params.radius);
             }
@@ -506,12 +508,15 @@ impl<'a> Kernel<'a> {
                 sigma * g.vx[q]
             };
             let yq = g.y[q];
+            // The slower of the lane's speed so far and u if q is in the lane: a minimum,
+            // which the compiler takes two lanes at a time.
             for (s, y) in speed.iter_mut().zip(lanes) {
-                *s = if ((yq - y).abs() < two_r) & (u < *s) {
+                let c = if (yq - y).abs() < two_r {
                     u
                 } else {
-                    *s
+                    f64::INFINITY
                 };
+                *s = if c < *s { c } else { *s };
             }
         }
         // A far lane is reached through the near one on its side: no one may be alongside there.
