@@ -15,11 +15,28 @@ pub struct Walls {
     stations: Vec<f64>,
     a: Vec<f64>,
     c: Vec<f64>,
-    /// Per segment k (from station k to k + 1): slopes of A and C and their 1/√(1 + slope²).
-    segments: Vec<[f64; 4]>,
+    /// Per segment k, from station k to k + 1: its ends, slopes and norms in one place, so
+    /// that a look-up reads one record.
+    segments: Vec<Segment>,
     /// Segment at the start of each `bin`-long stretch of the ring, for O(1) look-up.
     lookup: Vec<u32>,
     bin: f64,
+}
+
+/// One segment of the walls between two sections: stations, offsets of A and C at both
+/// ends, the slopes of A and C and their 1/√(1 + slope²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    x0: f64,
+    x1: f64,
+    a0: f64,
+    a1: f64,
+    c0: f64,
+    c1: f64,
+    slope_a: f64,
+    slope_c: f64,
+    norm_a: f64,
+    norm_c: f64,
 }
 
 /// The walls at one station: positions and slopes `dy/dx` of both edges, and
@@ -63,12 +80,18 @@ impl Walls {
                 let dx = stations[k] - stations[k - 1];
                 let sa = (a[k] - a[k - 1]) / dx;
                 let sc = (c[k] - c[k - 1]) / dx;
-                [
-                    sa,
-                    sc,
-                    1.0 / (1.0 + sa * sa).sqrt(),
-                    1.0 / (1.0 + sc * sc).sqrt(),
-                ]
+                Segment {
+                    x0: stations[k - 1],
+                    x1: stations[k],
+                    a0: a[k - 1],
+                    a1: a[k],
+                    c0: c[k - 1],
+                    c1: c[k],
+                    slope_a: sa,
+                    slope_c: sc,
+                    norm_a: 1.0 / (1.0 + sa * sa).sqrt(),
+                    norm_c: 1.0 / (1.0 + sc * sc).sqrt(),
+                }
             })
             .collect();
         let length = stations[stations.len() - 1] - stations[0];
@@ -132,23 +155,23 @@ impl Walls {
 
     /// The walls at station `x` (clamped to the deck).
     pub fn at(&self, x: f64) -> WallsAt {
-        let s = &self.stations;
-        let last = s.len() - 2;
-        let b = ((x - s[0]) / self.bin).max(0.0) as usize;
+        let last = self.segments.len() - 1;
+        // A station before the start goes to bin 0 (the cast saturates).
+        let b = ((x - self.stations[0]) / self.bin) as usize;
         // The bin's first segment, then forward past any section inside the bin.
         let mut k = self.lookup[b.min(self.lookup.len() - 1)] as usize;
-        while k < last && s[k + 1] <= x {
+        while k < last && self.segments[k].x1 <= x {
             k += 1;
         }
-        let t = ((x - s[k]) / (s[k + 1] - s[k])).clamp(0.0, 1.0);
-        let [slope_a, slope_c, norm_a, norm_c] = self.segments[k];
+        let g = &self.segments[k];
+        let t = ((x - g.x0) / (g.x1 - g.x0)).clamp(0.0, 1.0);
         WallsAt {
-            a: self.a[k] + t * (self.a[k + 1] - self.a[k]),
-            c: self.c[k] + t * (self.c[k + 1] - self.c[k]),
-            slope_a,
-            slope_c,
-            norm_a,
-            norm_c,
+            a: g.a0 + t * (g.a1 - g.a0),
+            c: g.c0 + t * (g.c1 - g.c0),
+            slope_a: g.slope_a,
+            slope_c: g.slope_c,
+            norm_a: g.norm_a,
+            norm_c: g.norm_c,
         }
     }
 

@@ -596,9 +596,12 @@ fn exp(x: f64) -> f64 {
         1.915_206_561_397_147_4,
     ];
     let x = x.clamp(-700.0, 700.0);
-    let n = (x * (16.0 * std::f64::consts::LOG2_E) + ROUND) - ROUND;
+    let rounded = x * (16.0 * std::f64::consts::LOG2_E) + ROUND;
+    let n = rounded - ROUND;
     let r = (x - n * LN2_16_HI) - n * LN2_16_LO;
-    let n = n as i64;
+    // ROUND + n has ROUND's exponent (|n| < 2¹⁵ ≪ 2⁵¹), so n is the difference of their bits:
+    // no saturating float-to-integer conversion.
+    let n = rounded.to_bits() as i64 - ROUND.to_bits() as i64;
     let (k, j) = (n >> 4, (n & 15) as usize);
     let r2 = r * r;
     const C3: f64 = 1.0 / 6.0;
