@@ -374,25 +374,25 @@ impl<'a> Kernel<'a> {
             (reach.max(self.look), reach)
         };
         for Run { range, shift } in g.cover(xi, yi, back, front, self.side) {
-            let first = range.start;
-            for (k, (&xq, &yq)) in g.x[range.clone()].iter().zip(&g.y[range]).enumerate() {
-                let q = first + k;
-                let dx = (xq - xi) + shift;
-                let dy = yq - yi;
-                let ahead = sigma * dx;
-                let other = q != p;
-                near[m] = Near {
-                    q: q as u32,
-                    dx,
-                    dy,
-                };
-                m += ((dx * dx + dy * dy < self.rc2) & other) as usize;
-                passing[a] = Passing {
-                    q: q as u32,
-                    ahead,
-                    dy,
-                };
-                a += ((ahead >= -self.two_r) & (ahead <= self.look) & other) as usize;
+            // The run holding i itself is scanned on either side of it, so that the pass needs
+            // no test for i.
+            let (before, after) = if range.contains(&p) {
+                (range.start..p, p + 1..range.end)
+            } else {
+                (range.clone(), range.end..range.end)
+            };
+            for part in [before, after] {
+                let first = part.start;
+                for (k, (&xq, &yq)) in g.x[part.clone()].iter().zip(&g.y[part]).enumerate() {
+                    let q = (first + k) as u32;
+                    let dx = (xq - xi) + shift;
+                    let dy = yq - yi;
+                    let ahead = sigma * dx;
+                    near[m] = Near { q, dx, dy };
+                    m += (dx * dx + dy * dy < self.rc2) as usize;
+                    passing[a] = Passing { q, ahead, dy };
+                    a += ((ahead >= -self.two_r) & (ahead <= self.look)) as usize;
+                }
             }
         }
         // The nearest pedestrian ahead in one's lane within the look-ahead, the first in the
