@@ -87,7 +87,7 @@ impl Step {
 
 /// φ₁(z) = (e^z − 1)/z and φ₂(z) = (e^z − 1 − z)/z², by their Taylor series near 0, where the
 /// closed forms cancel catastrophically.
-fn phi_functions(z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
+pub(crate) fn phi_functions(z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
     if z.norm() < 0.5 {
         // φ₁ = Σ z^k/(k+1)!, φ₂ = Σ z^k/(k+2)!; 0.5^18/19! < 1e-21.
         let (mut phi1, mut phi2) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0));

@@ -15,9 +15,9 @@
 //! 4. x_{n+1} = x̂ + Γ₁ g_{n+1}, ü_{k,n+1} = ψ_kᵀ q̈_{n+1}, and the bodies' strokes follow.
 //!
 //! Without bodies steps 2–3 vanish and the integration is exact; such a system is integrated
-//! in its poles' coordinates instead ([`super::poles`]) unless a pole is real, heavily damped
-//! or ill-conditioned. Without anything attached
-//! the modes are integrated by [`crate::solve::sdof`] itself, bit for bit as today.
+//! in its poles' coordinates instead ([`super::poles`]) unless a pole is real or
+//! ill-conditioned. Without anything attached the modes are integrated by
+//! [`crate::solve::sdof`] itself, bit for bit as today.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
