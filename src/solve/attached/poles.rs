@@ -209,7 +209,7 @@ impl<'s> Forces<'s> for Many<'_> {
 }
 
 /// Nodes a coordinate's values are gathered in, on the stack, before they are appended to its
-/// history (a power of two: see [`coordinates`]).
+/// history (a push onto the history itself would keep its length in memory).
 const CHUNK: usize = 64;
 
 /// A pole's coordinate at every node, real and imaginary parts apart (so that the rows
@@ -232,26 +232,12 @@ fn coordinates<'s, const L: usize, F: Forces<'s>>(
         re: Vec::with_capacity(nodes),
         im: Vec::with_capacity(nodes),
     });
-    // The chunk being filled, per pole its real and imaginary parts, and how far (always
-    // below CHUNK, so that the mask below only spares the bounds check).
+    // The chunk being filled, per pole its real and imaginary parts, and how far: flushed
+    // whenever a pair of nodes would not fit, so that its length stays in a register.
+    // From rest: η = 0 at the first node, already in the chunk.
     let mut chunk = [[[0.0; CHUNK]; 2]; L];
-    let mut len = 0;
-    let mut put = |values: [C; L], chunk: &mut [[[f64; CHUNK]; 2]; L]| {
-        let i = len & (CHUNK - 1);
-        for (c, v) in chunk.iter_mut().zip(values) {
-            (c[0][i], c[1][i]) = (v.re, v.im);
-        }
-        len = i + 1;
-        if len == CHUNK {
-            for (c, o) in chunk.iter().zip(out.iter_mut()) {
-                o.re.extend_from_slice(&c[0]);
-                o.im.extend_from_slice(&c[1]);
-            }
-            len = 0;
-        }
-    };
+    let mut len = 1;
     let mut last = [C::new(0.0, 0.0); L];
-    put(last, &mut chunk);
     for (r, run) in grid.runs.iter().enumerate() {
         let steps: [&Step; L] = std::array::from_fn(|l| step(r, l));
         let e = steps.map(|s| s.e);
@@ -262,32 +248,44 @@ fn coordinates<'s, const L: usize, F: Forces<'s>>(
         let (mut n, end) = (run.first, run.first + run.steps);
         let mut xi: [C; L] = std::array::from_fn(|l| last[l] - forces.weigh(a1[l], n));
         while n + 2 <= end {
-            let (mut once, mut twice) = ([C::new(0.0, 0.0); L], [C::new(0.0, 0.0); L]);
+            if len + 2 > CHUNK {
+                flush(&chunk, len, &mut out);
+                len = 0;
+            }
             for l in 0..L {
                 let next = forces.weigh(k[l], n + 1);
-                let x = e[l] * xi[l] + forces.weigh(k[l], n);
+                let once = e[l] * xi[l] + forces.weigh(k[l], n) + forces.weigh(a1[l], n + 1);
                 xi[l] = e2[l] * xi[l] + (forces.weigh(ek[l], n) + next);
-                once[l] = x + forces.weigh(a1[l], n + 1);
-                twice[l] = xi[l] + forces.weigh(a1[l], n + 2);
+                last[l] = xi[l] + forces.weigh(a1[l], n + 2);
+                let [re, im] = &mut chunk[l];
+                (re[len], im[len]) = (once.re, once.im);
+                (re[len + 1], im[len + 1]) = (last[l].re, last[l].im);
             }
-            put(once, &mut chunk);
-            put(twice, &mut chunk);
-            last = twice;
+            len += 2;
             n += 2;
         }
         if n < end {
-            for l in 0..L {
-                let x = e[l] * xi[l] + forces.weigh(k[l], n);
-                last[l] = x + forces.weigh(a1[l], n + 1);
+            if len + 1 > CHUNK {
+                flush(&chunk, len, &mut out);
+                len = 0;
             }
-            put(last, &mut chunk);
+            for l in 0..L {
+                last[l] = e[l] * xi[l] + forces.weigh(k[l], n) + forces.weigh(a1[l], n + 1);
+                (chunk[l][0][len], chunk[l][1][len]) = (last[l].re, last[l].im);
+            }
+            len += 1;
         }
     }
+    flush(&chunk, len, &mut out);
+    out
+}
+
+/// Appends the first `len` nodes of `chunk` to the coordinates `out`.
+fn flush<const L: usize>(chunk: &[[[f64; CHUNK]; 2]; L], len: usize, out: &mut [Coordinate; L]) {
     for (c, o) in chunk.iter().zip(out.iter_mut()) {
         o.re.extend_from_slice(&c[0][..len]);
         o.im.extend_from_slice(&c[1][..len]);
     }
-    out
 }
 
 /// Σ_k Re(w_k η_k) at every node, w_k = `weight(k)`, plus `base` where given.
