@@ -69,12 +69,13 @@
 //!
 //! **Cost** (criterion medians on the 2-core machine, `benches/walker.rs`, `benches/crowd.rs`).
 //! With fixed oscillators only, each framework is integrated in the coordinates of its poles
-//! ([`poles`]): one damper on one mode is two modal oscillators where the mode alone is one,
-//! and the state a fixed combination of their responses. A walker's crossing with one damper
-//! runs 6.75 M instructions against 3.25 M with nothing attached (2.1×; 10.0 M before, with
-//! the transition's dense product every step), the damper's stroke and force included; its
-//! criterion median is 0.50 ms against 0.24 ms (2.06×; 0.89 ms against 0.29 ms before) and
-//! 0.30 ms for the job of [`crate::solve::run_job`] (1.7×), on the loaded machine. A moving
+//! ([`poles`]): one damper on one mode is two complex coordinates, each advanced exactly by one
+//! complex multiply-add a step, and the state a fixed combination of them. A walker's crossing
+//! with one damper runs 5.09 M instructions against 3.20 M with nothing attached (1.59×; 6.78 M
+//! with a modal oscillator per pole mixed afterwards, 10.0 M with the transition's dense product
+//! every step), the damper's stroke and force included; its criterion median is 0.42 ms
+//! against 0.24 ms (1.78×; 0.67 ms against 0.31 ms before) and 0.27 ms for the job of
+//! [`crate::solve::run_job`] (1.55×), on the loaded machine. A moving
 //! body costs about 96 instructions a step and a framework (its shapes are quadratics in time
 //! between track points and sections,
 //! [`System::moving_shape`]), so that a 1 ped/m² crowd job (264 bodies on the Bumerang-like
