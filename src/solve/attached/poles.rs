@@ -388,9 +388,11 @@ mod tests {
             let want = by_transition(&system, &forces, &grid);
             let rows = (got.states.iter().zip(&want.states))
                 .chain(got.accelerations.iter().zip(&want.accelerations));
+            // (At most 2.5e-14 of each history's largest value here: rounding, amplified by the
+            // poles' condition numbers.)
             for (row, (got, want)) in rows.enumerate() {
                 let e = relative_error(got, want);
-                assert!(e < 1e-11, "{m} modes, {f} dampers, row {row}: {e:e}");
+                assert!(e < 1e-12, "{m} modes, {f} dampers, row {row}: {e:e}");
             }
         }
     }
