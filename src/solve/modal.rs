@@ -102,25 +102,44 @@ struct Sampler {
     segments: Vec<Segment>,
     scratch: Vec<Segment>,
     samples: Vec<f64>,
-    /// The first contact node of the last footfall: where the next search starts.
-    first: usize,
+    /// The run of the first contact node of the last footfall: where the next search starts.
+    run: usize,
 }
 
-/// The first index at which `before` turns false in the sorted `values`, like
-/// `partition_point`, found by galloping from `hint` (footfalls mostly come in time order).
-fn search(values: &[f64], hint: usize, before: impl Fn(f64) -> bool) -> usize {
-    let hint = hint.min(values.len());
-    if hint > 0 && !before(values[hint - 1]) {
-        return values[..hint].partition_point(|&v| before(v));
+/// Runs walked from the hint before [`search`] looks for the run by bisection.
+const RUN_WALK: usize = 4;
+
+/// The first node of `grid` at which `before` turns false, like
+/// `grid.times.partition_point(before)`, where `before(t)` is `t < x` or `t <= x`. It is
+/// looked for from the run `*run` (footfalls mostly come in time order, a few runs apart on a
+/// corner grid), which is set to the run found: the first whose last node is not before.
+/// Within that run the nodes are equally spaced, so the node is x's place by the step,
+/// corrected node by node for rounding; a galloping search over the nodes made a chain of
+/// dependent loads out of every look-up.
+fn search(grid: &TimeGrid, run: &mut usize, x: f64, before: impl Fn(f64) -> bool) -> usize {
+    let (times, runs) = (&grid.times, &grid.runs);
+    let after = |r: usize| !before(times[runs[r].first + runs[r].steps]);
+    let hint = (*run).min(runs.len() - 1);
+    let near = (hint..runs.len().min(hint + RUN_WALK)).find(|&r| after(r));
+    let r = match near {
+        Some(r) if r == 0 || !after(r - 1) => r,
+        _ => runs.partition_point(|run| before(times[run.first + run.steps])),
+    };
+    if r == runs.len() {
+        return times.len();
     }
-    let mut width = 1;
-    let mut low = hint;
-    while low + width < values.len() && before(values[low + width]) {
-        low += width;
-        width *= 2;
+    *run = r;
+    let super::grid::Run { first, steps, h } = runs[r];
+    let guess = ((x - times[first]) / h).clamp(0.0, steps as f64) as usize;
+    let mut node = first + guess;
+    while node > first && !before(times[node - 1]) {
+        node -= 1;
     }
-    let high = (low + width).min(values.len());
-    low + values[low..high].partition_point(|&v| before(v))
+    // Ends at the latest at the run's last node, which is not before.
+    while before(times[node]) {
+        node += 1;
+    }
+    node
 }
 
 /// The nodes of a contact inside one run: `nodes` nodes `h` apart, the first at contact
@@ -150,16 +169,20 @@ impl Sampler {
         let times = &grid.times;
         // Nodes within rounding of heel strike or toe-off belong to the contact (P_i = 0 there).
         let slack = 1e-9;
-        let first = search(times, self.first, |t| t < footfall.time - slack);
-        let end = search(times, first, |t| t <= footfall.time + gait.contact + slack);
-        self.first = first;
+        let mut run = self.run;
+        let first = search(grid, &mut run, footfall.time - slack, |t| {
+            t < footfall.time - slack
+        });
+        self.run = run;
+        let contact_end = footfall.time + gait.contact + slack;
+        let end = search(grid, &mut run, contact_end, |t| t <= contact_end);
         if first >= end {
             return None;
         }
         // Within a run the nodes are equally spaced.
         self.scratch.clear();
         let mut node = first;
-        let mut run_index = grid.run_of_step(first).min(grid.runs.len() - 1);
+        let mut run_index = self.run;
         while node < end {
             while run_index + 1 < grid.runs.len() && grid.runs[run_index + 1].first <= node {
                 run_index += 1;
@@ -253,6 +276,49 @@ mod tests {
                 "R at {t}: {} vs {dr}",
                 r[n]
             );
+        }
+    }
+
+    #[test]
+    fn the_run_search_finds_what_partition_point_finds() {
+        // A corner grid with runs of unequal steps, and a uniform one; thresholds on nodes,
+        // within rounding of them, between them and outside the grid, from every kind of hint.
+        let corners: Vec<f64> = (1..40)
+            .map(|i| i as f64 * 0.261_8 + 0.07 * (i % 3) as f64)
+            .collect();
+        let grids = [
+            TimeGrid::with_corners(0.0, 11.0, corners, 0.005),
+            TimeGrid::uniform(3.0, 9.0, 0.004),
+        ];
+        for grid in &grids {
+            let (start, end) = (grid.times[0], grid.times[grid.len() - 1]);
+            let mut xs: Vec<f64> = (0..500)
+                .map(|i| start - 0.5 + (end - start + 1.0) * (i as f64 * 0.618_034).fract())
+                .collect();
+            xs.extend(
+                grid.times
+                    .iter()
+                    .step_by(37)
+                    .flat_map(|&t| [t, t - 1e-9, t + 1e-9]),
+            );
+            for (i, &x) in xs.iter().enumerate() {
+                for hint in [0, i % grid.runs.len(), grid.runs.len() - 1, usize::MAX] {
+                    let mut run = hint;
+                    let strict = search(grid, &mut run, x, |t| t < x);
+                    assert_eq!(
+                        strict,
+                        grid.times.partition_point(|&t| t < x),
+                        "{x} < from {hint}"
+                    );
+                    let mut run = hint;
+                    let loose = search(grid, &mut run, x, |t| t <= x);
+                    assert_eq!(
+                        loose,
+                        grid.times.partition_point(|&t| t <= x),
+                        "{x} <= from {hint}"
+                    );
+                }
+            }
         }
     }
 
