@@ -226,6 +226,8 @@ fn integrate_lanes<const L: usize>(
         assert_eq!(f.len(), n, "one force value per node");
     }
     let accel = osc.map(Accel::of);
+    // A mode's bending and coupled forces drive the same oscillator.
+    let shared = osc.iter().all(|&o| o == osc[0]);
     // From rest: q = q̇ = 0 at the first node; each run fills in its other nodes.
     let mut q: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
     let mut v: [Vec<f64>; L] = std::array::from_fn(|_| vec![0.0; n]);
@@ -243,7 +245,11 @@ fn integrate_lanes<const L: usize>(
             q: q.each_mut().map(|q| &mut q[nodes.clone()]),
             v: v.each_mut().map(|v| &mut v[nodes.clone()]),
         };
-        (x, f0) = kernel.run(x, f0, lanes);
+        (x, f0) = if shared {
+            kernel.run::<true>(x, f0, lanes)
+        } else {
+            kernel.run::<false>(x, f0, lanes)
+        };
     }
     let mut lanes = q.into_iter().zip(v).zip(forces).zip(osc);
     std::array::from_fn(|_| {
@@ -312,8 +318,11 @@ impl<const L: usize> Kernel<L> {
 
     /// Carries the states `x` of each lane at the first node of the run, under the forces
     /// `f0` there, through its other nodes, filling in q, q̇ and q̈ (over the force), and
-    /// returns the states and forces at the last node.
-    fn run(
+    /// returns the states and forces at the last node. `SHARED` says that every lane has the
+    /// same oscillator: the lanes then read the first lane's coefficients, one set in registers
+    /// instead of one per lane spilled to memory and reloaded every step (the same values,
+    /// so the same bits).
+    fn run<const SHARED: bool>(
         &self,
         x: [[f64; 2]; L],
         mut f0: [f64; L],
@@ -340,7 +349,8 @@ impl<const L: usize> Kernel<L> {
         let mut m = 0;
         while m + 2 <= steps {
             for l in 0..L {
-                let (p, r, k, phik, g1, accel) = (phi[l], phi2[l], k[l], phik[l], g1[l], accel[l]);
+                let c = if SHARED { 0 } else { l };
+                let (p, r, k, phik, g1, accel) = (phi[c], phi2[c], k[c], phik[c], g1[c], accel[c]);
                 let (f1, f2) = (f[l][m + 1], f[l][m + 2]);
                 let [a, b] = y[l];
                 let once = [
@@ -363,13 +373,14 @@ impl<const L: usize> Kernel<L> {
         }
         if m < steps {
             for l in 0..L {
-                let (p, k, g1) = (phi[l], k[l], g1[l]);
+                let c = if SHARED { 0 } else { l };
+                let (p, k, g1) = (phi[c], k[c], g1[c]);
                 let f1 = f[l][m + 1];
                 let [a, b] = y[l];
                 let q1 = p[0] * a + p[1] * b + k[0] * f0[l] + g1[0] * f1;
                 let v1 = p[2] * a + p[3] * b + k[1] * f0[l] + g1[1] * f1;
                 (q[l][m + 1], v[l][m + 1]) = (q1, v1);
-                f[l][m + 1] = accel[l].at(f1, q1, v1);
+                f[l][m + 1] = accel[c].at(f1, q1, v1);
                 f0[l] = f1;
             }
         }
