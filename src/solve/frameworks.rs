@@ -102,29 +102,27 @@ impl Solved {
     }
 
     /// The acceleration history of every point of every method; the histories keep the
-    /// grid's times without copying them. A point whose weights are those of the point before
-    /// it in the same result (every point of the bending method, which is the same at every
-    /// point of a section) gets a copy of that history, the same bits, instead of a second sum.
+    /// grid's times without copying them.
     pub fn into_histories(self) -> Histories {
-        let mut points = Vec::new();
-        for (k, r) in self.analysed.results.iter().enumerate() {
-            let weights = &self.weights[k];
-            for (p, point) in r.points.iter().enumerate() {
-                let accel = match points.last() {
-                    Some(PointHistory { accel, .. }) if p > 0 && weights[p] == weights[p - 1] => {
-                        accel.clone()
-                    }
-                    _ => self.accel_history(k, p),
-                };
-                points.push(PointHistory {
-                    method: r.method,
-                    response: r.response,
-                    section: r.section,
-                    point: point.name.clone(),
-                    accel,
-                });
-            }
-        }
+        let this = &self;
+        let points = this
+            .analysed
+            .results
+            .iter()
+            .enumerate()
+            .flat_map(|(k, r)| {
+                r.points
+                    .iter()
+                    .enumerate()
+                    .map(move |(p, point)| PointHistory {
+                        method: r.method,
+                        response: r.response,
+                        section: r.section,
+                        point: point.name.clone(),
+                        accel: this.accel_history(k, p),
+                    })
+            })
+            .collect();
         Histories {
             times: self.modal.times,
             points,
