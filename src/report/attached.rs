@@ -137,8 +137,9 @@ pub fn notes(report: &Report) -> Vec<String> {
             "the factor method does not apply with oscillators on the deck: {why}"
         ));
     }
+    let carried = carries_dampers(report);
     let codes = (report.cases.iter()).filter_map(|c| match c {
-        CaseReport::Code(c) if carries_dampers(report) => Some(c),
+        CaseReport::Code(c) if carried => Some(c),
         _ => None,
     });
     let (mut area, mut moving) = (Vec::new(), Vec::new());
@@ -187,13 +188,13 @@ pub fn comparisons(report: &Report) -> Vec<Comparison> {
 /// case, method and section at the point of the largest peak without, with the forcing
 /// frequency that governs and the dampers' strokes and forces under that line's load.
 pub fn codes(report: &Report) -> Option<Comparison> {
+    if !carries_dampers(report) {
+        return None;
+    }
     let mut rows = Vec::new();
     let mut compared = false;
     for case in &report.cases {
         let CaseReport::Code(c) = case else { continue };
-        if !carries_dampers(report) {
-            continue;
-        }
         for with in c.results.iter().filter(|r| r.method != Method::Factors) {
             let before = (c.without.iter().flatten())
                 .find(|r| r.method == with.method && r.section == with.section);
