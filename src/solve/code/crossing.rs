@@ -211,16 +211,15 @@ pub(crate) fn damp(
         speed,
         amplitude: line.load_amplitude.abs(),
     };
-    let mut dampers = vec![
-        DamperLoad {
-            damper: 0,
+    let mut dampers: Vec<DamperLoad> = (0..cx.dampers.len())
+        .map(|i| DamperLoad {
+            damper: cx.damper_index(i),
             stroke_m: 0.0,
             stroke_frequency_hz: f,
             force_n: 0.0,
             force_frequency_hz: f,
-        };
-        cx.dampers.len()
-    ];
+        })
+        .collect();
     for (n, &hz) in forcings.iter().enumerate() {
         let peaks = crossing(&system, &walk, TAU * hz, &shapes, STEPS_PER_PERIOD)?;
         for (result, values) in line.results.iter_mut().zip(&peaks.points) {
@@ -239,9 +238,6 @@ pub(crate) fn damp(
                 (d.force_n, d.force_frequency_hz) = (force, hz);
             }
         }
-    }
-    for (i, d) in dampers.iter_mut().enumerate() {
-        d.damper = cx.damper_index(i);
     }
     line.dampers = dampers;
     line.forcing_band_hz = Some([band.0.min(f), band.1.max(f)]);
